@@ -1,0 +1,28 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>robcutt_bringup</name>
+  <version>0.1.0</version>
+  <description>Scenarios, in-process simulation, launcher, MCAP recorder and reports for robcutt.</description>
+  <maintainer email="robcutt@example.org">robcutt developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <depend>robcutt_msgs</depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>robcutt_guidance</exec_depend>
+  <exec_depend>robcutt_control</exec_depend>
+  <exec_depend>robcutt_sim</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

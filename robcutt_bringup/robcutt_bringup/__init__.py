@@ -1,0 +1,1 @@
+"""Scenarios, in-process simulation, launcher, MCAP recorder and reports for robcutt."""

@@ -1,0 +1,31 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'robcutt_bringup'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
+        ('share/' + PACKAGE, ['package.xml']),
+        ('share/' + PACKAGE + '/config', glob('config/*.yaml')),
+        ('share/' + PACKAGE + '/scenarios', glob('scenarios/*.yaml')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='robcutt developers',
+    maintainer_email='robcutt@example.org',
+    description='Scenarios, in-process simulation, launcher, MCAP recorder and reports for robcutt.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'simulate = robcutt_bringup.simulate:main',
+            'bringup = robcutt_bringup.launcher:main',
+            'recorder = robcutt_bringup.recording.recorder_node:main',
+            'report = robcutt_bringup.report.cli:main',
+        ],
+    },
+)

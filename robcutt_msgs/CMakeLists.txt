@@ -1,0 +1,22 @@
+cmake_minimum_required(VERSION 3.16)
+project(robcutt_msgs)
+
+find_package(ament_cmake REQUIRED)
+find_package(ament_cmake_python REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(std_msgs REQUIRED)
+find_package(geometry_msgs REQUIRED)
+
+rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/FinCommand.msg"
+  "msg/HelicalPath.msg"
+  "msg/GuidanceSetpoint.msg"
+  "msg/ControllerState.msg"
+  DEPENDENCIES std_msgs geometry_msgs
+)
+
+# Shared Python helpers of all robcutt packages (parameter specs, QoS, topics).
+ament_python_install_package(robcutt_common)
+
+ament_export_dependencies(rosidl_default_runtime)
+ament_package()

@@ -1,0 +1,1 @@
+"""Shared plumbing of the robcutt packages: parameter specs (ROS-free), QoS, topics."""

@@ -1,0 +1,35 @@
+"""The five undulatory-fin wave parameters, as a ROS-free value type (Sec. III-B).
+
+This is the data of ``robcutt_msgs/FinCommand``: the fuzzy allocation produces it,
+the fin driver of the simulated vehicle (or the real one) consumes it.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+
+@dataclasses.dataclass(frozen=True)
+class FinSetpoint:
+    """Wave parameters of the two ribbon fins.
+
+    The sign of a frequency is the direction of the travelling wave: positive runs
+    head to tail and pushes the vehicle forward.
+    """
+
+    freq_left: float    # F_L [Hz]
+    freq_right: float   # F_R [Hz]
+    amplitude: float    # A, wave amplitude of both fins [rad]
+    phase: float        # phi, phase difference between adjacent fin rays [rad]
+    deflection: float   # theta_B, deflection angle of both fins [rad]; > 0 gives heave force in +z (down)
+
+    def is_finite(self) -> bool:
+        return all(math.isfinite(v) for v in dataclasses.astuple(self))
+
+    def as_tuple(self) -> tuple:
+        return dataclasses.astuple(self)
+
+    @classmethod
+    def safe(cls, amplitude: float, phase: float) -> 'FinSetpoint':
+        """The safe command: fins at rest (zero frequency), neutral deflection."""
+        return cls(0.0, 0.0, amplitude, phase, 0.0)

@@ -1,0 +1,231 @@
+"""Parameter specifications shared by the pure modules and the ROS nodes.
+
+A parameter set is a frozen dataclass whose fields are declared with :func:`param`.
+Each field carries its description, unit and admissible range as metadata, so that
+one declaration serves three users:
+
+* the pure module, which validates a new instance in ``__post_init__``
+  (:func:`validate`) and raises ``ValueError`` naming the field and the reason;
+* the ROS node, which declares one ROS parameter per field with a
+  ``ParameterDescriptor`` built from the same metadata (``robcutt_common.ros_params``);
+* the YAML files in each package's ``config/``, read as nested mappings
+  (:func:`from_mapping`).
+
+This module imports neither rclpy nor any ROS package.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any, Mapping, Sequence
+
+
+def param(default: Any, description: str, unit: str = '', *, min: float | None = None,
+          max: float | None = None, min_exclusive: bool = False,
+          choices: Sequence[Any] | None = None, read_only: bool = False):
+    """Declare one dataclass field with its description, unit and range.
+
+    ``min``/``max`` bound the value (inclusive unless ``min_exclusive``); for a
+    sequence they bound every element.  ``choices`` restricts a string.
+    """
+    meta = {
+        'description': description,
+        'unit': unit,
+        'min': min,
+        'max': max,
+        'min_exclusive': min_exclusive,
+        'choices': tuple(choices) if choices is not None else None,
+        'read_only': read_only,
+    }
+    if isinstance(default, (list, tuple)):
+        default_tuple = tuple(default)
+        return dataclasses.field(default_factory=lambda: default_tuple, metadata=meta)
+    return dataclasses.field(default=default, metadata=meta)
+
+
+def field_doc(f: dataclasses.Field) -> str:
+    """One-line human description of a field: text, unit and range."""
+    meta = f.metadata
+    text = meta.get('description', '')
+    if meta.get('unit'):
+        text += f' [{meta["unit"]}]'
+    lo, hi = meta.get('min'), meta.get('max')
+    if lo is not None or hi is not None:
+        left = '(' if meta.get('min_exclusive') else '['
+        text += f' range {left}{"-inf" if lo is None else lo}, {"inf" if hi is None else hi}]'
+    if meta.get('choices'):
+        text += f' one of {list(meta["choices"])}'
+    return text
+
+
+def _check_scalar(owner: str, name: str, value: Any, meta: Mapping[str, Any]) -> None:
+    if isinstance(value, bool) or isinstance(value, str):
+        choices = meta.get('choices')
+        if choices and value not in choices:
+            raise ValueError(f'{owner}.{name} = {value!r}: must be one of {list(choices)}')
+        return
+    if not isinstance(value, (int, float)):
+        raise ValueError(f'{owner}.{name} = {value!r}: must be a number')
+    if not math.isfinite(value):
+        raise ValueError(f'{owner}.{name} = {value!r}: must be finite')
+    unit = f' {meta["unit"]}' if meta.get('unit') else ''
+    lo, hi = meta.get('min'), meta.get('max')
+    if lo is not None:
+        if meta.get('min_exclusive') and not value > lo:
+            raise ValueError(f'{owner}.{name} = {value}{unit}: must be > {lo}{unit}')
+        if not meta.get('min_exclusive') and not value >= lo:
+            raise ValueError(f'{owner}.{name} = {value}{unit}: must be >= {lo}{unit}')
+    if hi is not None and not value <= hi:
+        raise ValueError(f'{owner}.{name} = {value}{unit}: must be <= {hi}{unit}')
+
+
+def validate(obj: Any) -> None:
+    """Check every field of a parameter dataclass against its metadata.
+
+    Raises ``ValueError`` whose message names the class, the field, the value and
+    the violated bound.  Nested parameter dataclasses are validated by their own
+    ``__post_init__``.
+    """
+    owner = type(obj).__name__
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if dataclasses.is_dataclass(value):
+            continue
+        if isinstance(value, (list, tuple)):
+            for i, item in enumerate(value):
+                _check_scalar(owner, f'{f.name}[{i}]', item, f.metadata)
+        else:
+            _check_scalar(owner, f.name, value, f.metadata)
+
+
+def require_ordered(obj: Any, low: str, high: str) -> None:
+    """Raise ``ValueError`` unless ``obj.low <= obj.high`` (a min/max pair)."""
+    lo, hi = getattr(obj, low), getattr(obj, high)
+    if lo > hi:
+        raise ValueError(f'{type(obj).__name__}: {low} = {lo} must not exceed {high} = {hi}')
+
+
+def _coerce(f: dataclasses.Field, value: Any, owner: str) -> Any:
+    default = f.default if f.default is not dataclasses.MISSING else None
+    if default is None and f.default_factory is not dataclasses.MISSING:
+        default = f.default_factory()
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise ValueError(f'{owner}.{f.name} = {value!r}: must be true or false')
+        return value
+    if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(default, int) and not isinstance(default, bool):
+        if isinstance(value, float) and value.is_integer():
+            return int(value)
+        if not isinstance(value, int) or isinstance(value, bool):
+            raise ValueError(f'{owner}.{f.name} = {value!r}: must be an integer')
+    if isinstance(default, tuple):
+        if not isinstance(value, (list, tuple)):
+            raise ValueError(f'{owner}.{f.name} = {value!r}: must be a list')
+        if len(default) and len(value) != len(default):
+            raise ValueError(
+                f'{owner}.{f.name} = {value!r}: must have {len(default)} elements')
+        return tuple(float(v) if isinstance(v, int) and not isinstance(v, bool) else v
+                     for v in value)
+    return value
+
+
+def from_mapping(cls, mapping: Mapping[str, Any] | None):
+    """Build parameter dataclass ``cls`` from a nested mapping (YAML), defaults elsewhere.
+
+    Unknown keys raise ``ValueError``: a typo in a parameter file must not be
+    silently ignored.  Nested dataclass fields take nested mappings.
+    """
+    mapping = dict(mapping or {})
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(mapping) - set(fields))
+    if unknown:
+        raise ValueError(f'{cls.__name__}: unknown parameter(s) {unknown}; '
+                         f'known: {sorted(fields)}')
+    kwargs = {}
+    for name, value in mapping.items():
+        f = fields[name]
+        nested = _nested_type(cls, f)
+        if nested is not None:
+            if not isinstance(value, Mapping):
+                raise ValueError(f'{cls.__name__}.{name}: expected a mapping')
+            kwargs[name] = from_mapping(nested, value)
+        else:
+            kwargs[name] = _coerce(f, value, cls.__name__)
+    return cls(**kwargs)
+
+
+def _nested_type(cls, f: dataclasses.Field):
+    """The dataclass type of field ``f`` if it holds a nested parameter set."""
+    if f.default_factory is not dataclasses.MISSING:
+        sample = f.default_factory()
+        if dataclasses.is_dataclass(sample):
+            return type(sample)
+    if f.default is not dataclasses.MISSING and dataclasses.is_dataclass(f.default):
+        return type(f.default)
+    return None
+
+
+def to_mapping(obj: Any) -> dict:
+    """The nested mapping of a parameter dataclass (inverse of :func:`from_mapping`)."""
+    out = {}
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if dataclasses.is_dataclass(value):
+            out[f.name] = to_mapping(value)
+        elif isinstance(value, tuple):
+            out[f.name] = list(value)
+        else:
+            out[f.name] = value
+    return out
+
+
+def flatten(mapping: Mapping[str, Any], prefix: str = '') -> dict:
+    """``{'a': {'b': 1}}`` -> ``{'a.b': 1}``, the way ROS 2 names nested parameters."""
+    out = {}
+    for key, value in mapping.items():
+        name = f'{prefix}{key}'
+        if isinstance(value, Mapping):
+            out.update(flatten(value, name + '.'))
+        else:
+            out[name] = value
+    return out
+
+
+def unflatten(flat: Mapping[str, Any]) -> dict:
+    """Inverse of :func:`flatten`."""
+    out: dict = {}
+    for name, value in flat.items():
+        node = out
+        *parents, leaf = name.split('.')
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[leaf] = value
+    return out
+
+
+def ros_parameters(document: Mapping[str, Any], node_name: str = '/**') -> dict:
+    """The ``ros__parameters`` mapping of one node entry of a ROS 2 parameter file.
+
+    Parameter files in ``config/`` use the ROS 2 layout so that ``--params-file``
+    loads them directly; the in-process simulation reads the same files here.
+    """
+    entry = document.get(node_name)
+    if entry is None:
+        raise ValueError(f'parameter file has no entry {node_name!r} '
+                         f'(entries: {sorted(document)})')
+    try:
+        return dict(entry['ros__parameters'])
+    except (TypeError, KeyError):
+        raise ValueError(f'entry {node_name!r} has no ros__parameters mapping') from None
+
+
+# Key of a node's adapter settings (topics, timeouts, clock mode) inside its parameters;
+# the pure module of the node gets every other key.
+NODE_KEY = 'node'
+
+
+def algorithm_parameters(params: Mapping[str, Any]) -> dict:
+    """A node's ``ros__parameters`` without the node-adapter settings under ``node``."""
+    return {k: v for k, v in params.items() if k != NODE_KEY}

@@ -1,0 +1,31 @@
+"""Default topic names of the robcutt graph (relative: the namespace is set at bringup).
+
+Every node takes these names relative to its namespace, so they can be remapped with
+``--ros-args -r pose:=/tracker/pose``. A real vehicle that replaces the simulated one
+publishes POSE and ODOMETRY, and consumes FIN_COMMAND.
+"""
+# tracking system (vehicle node or real tracker)
+POSE = 'pose'                          # geometry_msgs/PoseStamped, earth frame
+ODOMETRY = 'odometry'                  # nav_msgs/Odometry, pose + differentiated body twist
+GROUND_TRUTH = 'ground_truth'          # nav_msgs/Odometry, simulation only
+APPLIED_WRENCH = 'applied_wrench'      # geometry_msgs/WrenchStamped, fin forces, sim only
+# path generator
+GOAL = 'goal'                          # geometry_msgs/PointStamped, a new target
+HELICAL_PATH = 'helical_path'          # robcutt_msgs/HelicalPath, transient local
+PATH = 'helical_path/samples'          # nav_msgs/Path, for RViz / Foxglove, transient local
+PATH_STATUS = 'path_generator/status'  # std_msgs/String, why the last goal was accepted/rejected
+# guidance
+SETPOINT = 'guidance/setpoint'         # robcutt_msgs/GuidanceSetpoint, one per pose
+# controllers: effort (geometry_msgs/WrenchStamped, one component set) and state
+SURGE_EFFORT = 'surge/effort'          # wrench.force.x = tau_u [N]
+HEADING_EFFORT = 'heading/effort'      # wrench.torque.z = tau_r [N m]
+DEPTH_EFFORT = 'depth/effort'          # wrench.force.z = tau_w [N]
+SURGE_STATE = 'surge/state'            # robcutt_msgs/ControllerState
+HEADING_STATE = 'heading/state'
+DEPTH_STATE = 'depth/state'
+# allocation
+WRENCH = 'wrench'                      # geometry_msgs/WrenchStamped, combined tau demand
+FIN_COMMAND = 'fin_command'            # robcutt_msgs/FinCommand
+
+EARTH_FRAME = 'world'                  # x, y horizontal, z = depth (down)
+BODY_FRAME = 'base_link'               # x forward, y starboard, z down

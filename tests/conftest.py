@@ -1,0 +1,16 @@
+"""Test-run isolation: one DDS domain per run, discovery on localhost only.
+
+This runs before any test imports rclpy, so every rclpy context of the test process
+and every node process a test starts (they inherit the environment) share one
+claimed ``ROS_DOMAIN_ID`` that no other run on this machine holds.
+"""
+from robcutt_common.isolation import isolate_environment
+
+
+def pytest_configure(config):
+    env = isolate_environment()
+    config.stash_domain_id = env['ROS_DOMAIN_ID']
+
+
+def pytest_report_header(config):
+    return f'robcutt: ROS_DOMAIN_ID={config.stash_domain_id}, discovery LOCALHOST'
