@@ -1,0 +1,25 @@
+# Fuzzy allocation (Sec. III-B) of (tau_u, tau_r, tau_w) to F_L, F_R, A, phi, theta_B.
+# Loaded with from_mapping(AllocationParams, ros__parameters).  Angles in rad.
+/**:
+  ros__parameters:
+    surge_force_max: 1.0       # tau_u mapped to input +1 [N] (= surge effort limit)
+    yaw_moment_max: 0.3        # tau_r mapped to input +1 [N m] (= yaw effort limit)
+    heave_force_max: 0.6       # tau_w mapped to input +1 [N] (= heave effort limit)
+    freq_max: 2.5              # |F_L|, |F_R| limit [Hz]
+    amplitude_min: 0.3490658503988659      # 20 deg, small demands (principle 4) [rad]
+    amplitude_max: 0.5235987755982988      # 30 deg [rad]
+    amplitude_nominal: 0.5235987755982988  # 30 deg, the paper's amplitude [rad]
+    phase_min: 0.5235987755982988          # 30 deg, n = 0.75 waves [rad]
+    phase_max: 1.0471975511965976          # 60 deg, n = 1.5 waves [rad]
+    phase_nominal: 0.6981317007977318      # 40 deg, n = 1 wave [rad]
+    deflection_max: 0.5235987755982988     # 30 deg, |theta_B| limit [rad]
+    thrust_coefficient: 0.28   # design model K_T per fin [N/Hz^2]
+    fin_length: 0.6            # design model L_f [m]
+    fin_rays: 10               # design model N_r
+    fin_lever: 0.17            # design model y_f [m]
+    heave_efficiency: 0.7      # design model kappa_z
+    cruise_frequency: 0.75     # cruise frequency, first frequency term [Hz]
+    cruise_speed: 0.074        # cruise speed at cruise_frequency [m/s]
+    surge_priority: 0.5        # surge demand fraction yielded to yaw/heave (principle 3)
+    node:                      # node adapter (robcutt_control.nodes.fin_allocation_node)
+      stale_timeout: 0.25      # efforts older than this (5 periods) give the safe command [s]

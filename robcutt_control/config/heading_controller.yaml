@@ -1,0 +1,15 @@
+# Heading ADRC, eq. (20) (Table I, heading row).  Effort: yaw moment tau_r [N m],
+# positive turns towards +psi.  Loaded with from_mapping(AdrcParams, ros__parameters).
+/**:
+  ros__parameters:
+    delta: 0.08         # TD acceleration limit delta_psi [rad/s^2]
+    h0: 0.1             # TD filtering factor h_psi0 [s]
+    omega_o: 4.0        # ESO bandwidth omega_opsi [rad/s]
+    b0: 0.28            # nominal control gain b_psi0
+    kp: 16.0            # proportional gain k_psip [1/s^2]
+    kd: 9.6             # derivative gain k_psid [1/s]
+    period: 0.05        # control period h_psi [s]
+    effort_min: -0.3    # yaw moment limit [N m]
+    effort_max: 0.3     # yaw moment limit [N m]
+    node:                 # node adapter (robcutt_control.nodes.controller_node)
+      stale_timeout: 0.25 # inputs older than this (5 periods) give the safe output [s]

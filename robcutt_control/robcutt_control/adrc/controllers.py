@@ -1,0 +1,242 @@
+"""The three ADRC subcontrollers of the path-following controller (Sec. V-B to V-D).
+
+* :class:`SurgeADRC`, eq. (15): tracking differentiator on u_d (Table I gives delta_u and
+  h_u0, see ERRATA), 2nd-order ESO, P law ``tau_u0 = k_up (u1 - zeta_u1)``, eq. (12)
+  cancellation ``tau_u = (tau_u0 - zeta_u2) / b_u0``.
+* :class:`HeadingADRC`, eq. (20): TD on psi_d, 3rd-order ESO, PD law eq. (19), eq. (17).
+* :class:`DepthADRC`, Sec. V-D: the same form as heading on z (no angle wrapping).
+
+Efforts are SI (fixed by the project conventions): surge force tau_u [N], yaw moment
+tau_r [N m] (positive turns towards +psi), heave force tau_w [N] (positive down, +z).
+Table I's b0 values are kept as tuned numbers in these units (ERRATA "Units of b0").
+
+Effort limits (defaults) come from the fin capacity of the thrust model in
+``notes/simulator-parameters.md``: one fin gives at most K_T F_max^2 = 0.28 * 2.5^2
+= 1.75 N at rest (about 1.6 N at cruise speed), so
+  * surge: +/-1.0 N, about 30 % of the 3.2-3.5 N two-fin maximum, which leaves room
+    for the differential (yaw) and heave use of the same thrust;
+  * yaw: +/-0.3 N m = y_f * 1.76 N of thrust difference, half of the counter-running
+    maximum y_f * 3.5 N = 0.6 N m;
+  * heave: +/-0.6 N = kappa_z * 1.71 N * sin(30 deg), the heave force of a common
+    thrust of 1.71 N at full deflection.
+
+Every update saturates the raw effort to [effort_min, effort_max] and feeds the
+APPLIED effort to the ESO at the next period, so there is no integrator to wind up:
+the ESO's disturbance estimate stays that of the real plant.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from robcutt_common.spec import param, require_ordered, validate
+
+from robcutt_control.adrc.eso import LinearESO2, LinearESO3
+from robcutt_control.adrc.fhan import TrackingDifferentiator
+
+TWO_PI = 2.0 * math.pi
+
+
+def wrap_to_pi(a: float) -> float:
+    """Angle ``a`` [rad] wrapped to (-pi, pi] (returned unchanged if already inside)."""
+    if -math.pi < a <= math.pi:
+        return float(a)
+    w = math.fmod(a + math.pi, TWO_PI)
+    if w <= 0.0:
+        w += TWO_PI
+    return w - math.pi
+
+
+@dataclasses.dataclass(frozen=True)
+class AdrcParams:
+    """Parameters of one ADRC channel (Table I, plus period and effort limits).
+
+    Units depend on the channel: x = u [m/s] for surge, psi [rad] for heading,
+    z [m] for depth; the effort is N (surge, depth) or N m (heading).
+    """
+
+    delta: float = param(0.08, 'TD acceleration limit r (Table I delta) of the tracked '
+                         'reference', 'x/s^2', min=0.0, min_exclusive=True)
+    h0: float = param(0.1, 'TD filtering factor (Table I h_0)', 's', min=0.0,
+                      min_exclusive=True)
+    omega_o: float = param(4.0, 'ESO bandwidth omega_o (gains by bandwidth '
+                           'parameterisation)', 'rad/s', min=0.0, min_exclusive=True)
+    b0: float = param(0.28, 'nominal control gain b0 (tuned number, Table I)',
+                      'x-derivative per effort unit', min=0.0, min_exclusive=True)
+    kp: float = param(16.0, 'proportional gain k_p', '1/s (surge) or 1/s^2', min=0.0)
+    kd: float = param(9.6, 'derivative gain k_d (unused by surge)', '1/s', min=0.0)
+    period: float = param(0.05, 'control period h', 's', min=0.0, max=1.0,
+                          min_exclusive=True)
+    effort_min: float = param(-0.3, 'lower effort limit', 'N or N m')
+    effort_max: float = param(0.3, 'upper effort limit', 'N or N m')
+
+    def __post_init__(self):
+        validate(self)
+        require_ordered(self, 'effort_min', 'effort_max')
+        if not self.omega_o * self.period < 2.0:
+            raise ValueError(f'AdrcParams: omega_o * period = {self.omega_o * self.period} '
+                             'must be < 2 (forward-Euler ESO stability)')
+
+
+# Table I of the paper; effort limits in SI from the fin capacity (module docstring).
+SURGE_DEFAULTS = AdrcParams(delta=0.009, h0=0.1, omega_o=3.5, b0=0.02, kp=6.25, kd=0.0,
+                            period=0.05, effort_min=-1.0, effort_max=1.0)
+HEADING_DEFAULTS = AdrcParams(delta=0.08, h0=0.1, omega_o=4.0, b0=0.28, kp=16.0, kd=9.6,
+                              period=0.05, effort_min=-0.3, effort_max=0.3)
+DEPTH_DEFAULTS = AdrcParams(delta=0.02, h0=0.1, omega_o=5.0, b0=0.28, kp=16.0, kd=9.6,
+                            period=0.05, effort_min=-0.6, effort_max=0.6)
+
+
+@dataclasses.dataclass(frozen=True)
+class ControllerStateData:
+    """Snapshot of one controller after an update (for logging / diagnostics)."""
+
+    reference: float       # reference as given (u_d, psi_d or z_d)
+    td_position: float     # TD output x1 (psi1; for heading in the unwrapped frame)
+    td_rate: float         # TD output x2
+    zeta1: float           # ESO estimate of the measured output (heading: unwrapped)
+    zeta2: float           # surge: total disturbance; heading/depth: output rate
+    zeta3: float           # heading/depth: total disturbance; surge: 0.0 (no 3rd state)
+    raw_effort: float      # effort before saturation
+    applied_effort: float  # effort after saturation (what the ESO is fed)
+
+
+def _check_finite(owner: str, **values: float) -> None:
+    for name, v in values.items():
+        if not math.isfinite(v):
+            raise ValueError(f'{owner}.update: {name} = {v!r} must be finite')
+
+
+class _AdrcBase:
+    def __init__(self, params: AdrcParams):
+        self.params = params
+        self._td = TrackingDifferentiator(params.delta, params.h0, params.period)
+        self._initialised = False
+        self._applied = 0.0   # effort applied during the elapsed period
+        self._raw = 0.0
+        self._reference = 0.0
+
+    def _saturate(self, raw: float) -> float:
+        self._raw = raw
+        self._applied = min(max(raw, self.params.effort_min), self.params.effort_max)
+        return self._applied
+
+    @property
+    def initialised(self) -> bool:
+        return self._initialised
+
+
+class SurgeADRC(_AdrcBase):
+    """Surge speed ADRC, eqs. (12)-(15), with a TD on u_d (Table I delta_u, h_u0).
+
+    ``update(u_d, u)`` [m/s] -> tau_u [N].
+    """
+
+    def __init__(self, params: AdrcParams = SURGE_DEFAULTS):
+        super().__init__(params)
+        self._eso = LinearESO2(params.omega_o, params.b0, params.period)
+
+    def reset(self, measurement: float) -> None:
+        """ESO and TD start at the measured speed; rates, disturbance, effort 0."""
+        self._eso.reset(measurement)
+        self._td.reset(measurement, 0.0)
+        self._applied = self._raw = 0.0
+        self._reference = float(measurement)
+        self._initialised = True
+
+    def update(self, reference: float, measurement: float) -> float:
+        _check_finite('SurgeADRC', reference=reference, measurement=measurement)
+        if not self._initialised:
+            self.reset(measurement)
+        p = self.params
+        self._reference = float(reference)
+        u1, _ = self._td.update(reference)                     # TD on u_d
+        z1, z2 = self._eso.update(measurement, self._applied)  # eq. (15) lines 1-3
+        tau0 = p.kp * (u1 - z1)                                # eq. (15) line 4, eq. (14)
+        return self._saturate((tau0 - z2) / p.b0)              # eq. (15) line 5, eq. (12)
+
+    @property
+    def state(self) -> ControllerStateData:
+        return ControllerStateData(self._reference, self._td.x1, self._td.x2, self._eso.z1,
+                                   self._eso.z2, 0.0, self._raw, self._applied)
+
+
+class DepthADRC(_AdrcBase):
+    """Depth ADRC (Sec. V-D): the eq. (20) form applied to z.
+
+    ``update(z_d, z)`` [m] -> tau_w [N], positive down.
+    """
+
+    def __init__(self, params: AdrcParams = DEPTH_DEFAULTS):
+        super().__init__(params)
+        self._eso = LinearESO3(params.omega_o, params.b0, params.period)
+
+    def reset(self, measurement: float) -> None:
+        """ESO and TD start at the measured output; rates, disturbance, effort 0."""
+        self._eso.reset(measurement)
+        self._td.reset(measurement, 0.0)
+        self._applied = self._raw = 0.0
+        self._reference = float(measurement)
+        self._initialised = True
+
+    def _law(self, td_reference: float, y: float) -> float:
+        """Eq. (20) with the TD driven by ``td_reference`` and the ESO by ``y``."""
+        p = self.params
+        x1, x2 = self._td.update(td_reference)                  # eq. (20) lines 1-2
+        z1, z2, z3 = self._eso.update(y, self._applied)         # eq. (20) lines 3-6
+        tau0 = p.kp * (x1 - z1) + p.kd * (x2 - z2)              # eq. (20) lines 7-9, (19)
+        return self._saturate((tau0 - z3) / p.b0)               # eq. (20) line 10, (17)
+
+    def update(self, reference: float, measurement: float) -> float:
+        _check_finite(type(self).__name__, reference=reference, measurement=measurement)
+        if not self._initialised:
+            self.reset(measurement)
+        self._reference = float(reference)
+        return self._law(reference, measurement)
+
+    @property
+    def state(self) -> ControllerStateData:
+        e = self._eso
+        return ControllerStateData(self._reference, self._td.x1, self._td.x2, e.z1, e.z2,
+                                   e.z3, self._raw, self._applied)
+
+
+class HeadingADRC(DepthADRC):
+    """Heading ADRC, eqs. (16)-(20), robust to the 0/2pi wrap of psi and psi_d.
+
+    ``update(psi_d, psi)`` [rad, any branch] -> tau_r [N m].
+
+    Wrapping choice: the controller keeps an unwrapped heading ``psi_u`` that advances by
+    ``wrap_to_pi(psi - psi_prev)`` each period, and runs the ESO on it.  The TD reference is
+    ``psi_u + wrap_to_pi(psi_d - psi)``: the reference taken on the branch nearest the
+    current heading.  A step of psi_d (or of psi) across 0/2pi therefore moves the TD
+    reference by the short way only, and nothing spins.  To keep numbers small, when
+    ``|psi_u| > 2 pi`` the unwrapped heading, the ESO position and the TD position are
+    shifted together by a multiple of 2 pi (the errors, hence the effort, are unchanged).
+    """
+
+    def __init__(self, params: AdrcParams = HEADING_DEFAULTS):
+        super().__init__(params)
+        self._psi_u = 0.0      # unwrapped measured heading [rad]
+        self._psi_prev = 0.0   # last measured heading as given [rad]
+
+    def reset(self, measurement: float) -> None:
+        self._psi_u = wrap_to_pi(measurement)
+        self._psi_prev = float(measurement)
+        super().reset(self._psi_u)
+        self._reference = float(measurement)
+
+    def update(self, reference: float, measurement: float) -> float:
+        _check_finite('HeadingADRC', reference=reference, measurement=measurement)
+        if not self._initialised:
+            self.reset(measurement)
+        self._psi_u += wrap_to_pi(measurement - self._psi_prev)
+        self._psi_prev = float(measurement)
+        if abs(self._psi_u) > TWO_PI:
+            shift = -TWO_PI * round(self._psi_u / TWO_PI)
+            self._psi_u += shift
+            self._eso.shift(shift)
+            self._td.x1 += shift
+        self._reference = float(reference)
+        td_reference = self._psi_u + wrap_to_pi(reference - measurement)
+        return self._law(td_reference, self._psi_u)

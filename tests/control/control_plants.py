@@ -1,0 +1,60 @@
+"""Simple discrete test plants for the ADRC tests (zero-order hold, 10 Euler substeps).
+
+first-order  x' = b tau - d x + f          (surge: x = u)
+second-order y'' = b tau - d y' + f        (heading, depth)
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+H = 0.05          # control period [s]
+SUBSTEPS = 10
+
+
+def run_first_order(ctrl, b, reference, duration, x0=0.0, d=0.12, f=0.0, blocked_until=0.0):
+    """Closed loop; returns arrays t, x, applied effort.  ``blocked_until`` holds x."""
+    x = x0
+    rows = []
+    for k in range(int(round(duration / H))):
+        t = k * H
+        ref = reference(t) if callable(reference) else reference
+        tau = ctrl.update(ref, x)
+        if t >= blocked_until:
+            for _ in range(SUBSTEPS):
+                x += H / SUBSTEPS * (b * tau - d * x + f)
+        rows.append((t + H, x, tau))
+    a = np.array(rows)
+    return a[:, 0], a[:, 1], a[:, 2]
+
+
+def run_second_order(ctrl, b, reference, duration, y0=0.0, d=0.32, f=0.0, wrap=False,
+                     blocked_until=0.0, states=None):
+    """Closed loop; returns t, y (unwrapped), applied effort.  ``wrap`` feeds y mod 2pi."""
+    y, r = y0, 0.0
+    rows = []
+    for k in range(int(round(duration / H))):
+        t = k * H
+        ref = reference(t) if callable(reference) else reference
+        meas = math.fmod(y, 2 * math.pi) % (2 * math.pi) if wrap else y
+        tau = ctrl.update(ref, meas)
+        if states is not None:
+            states.append(ctrl.state)
+        if t >= blocked_until:
+            for _ in range(SUBSTEPS):
+                r += H / SUBSTEPS * (b * tau - d * r + f)
+                y += H / SUBSTEPS * r
+        rows.append((t + H, y, tau))
+    a = np.array(rows)
+    return a[:, 0], a[:, 1], a[:, 2]
+
+
+def settling_time(t, y, target, tol):
+    """First time after which |y - target| <= tol for good (inf if never)."""
+    outside = np.nonzero(np.abs(y - target) > tol)[0]
+    if len(outside) == 0:
+        return 0.0
+    if outside[-1] == len(y) - 1:
+        return math.inf
+    return float(t[outside[-1] + 1])

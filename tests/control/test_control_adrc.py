@@ -1,0 +1,214 @@
+"""Surge, heading and depth ADRC: parameters, step responses, wrap, saturation."""
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from robcutt_common.spec import algorithm_parameters, from_mapping, ros_parameters
+from robcutt_control.adrc import (
+    DEPTH_DEFAULTS, HEADING_DEFAULTS, SURGE_DEFAULTS, AdrcParams, ControllerStateData,
+    DepthADRC, HeadingADRC, SurgeADRC, wrap_to_pi)
+
+from control_plants import H, run_first_order, run_second_order, settling_time
+
+CONFIG = Path(__file__).resolve().parents[2] / 'robcutt_control' / 'config'
+GAINS = [0.5, 1.0, 2.0]   # true b / b0
+
+
+# ---------------------------------------------------------------- parameters, config
+def test_table_one_defaults():
+    assert (SURGE_DEFAULTS.delta, SURGE_DEFAULTS.h0, SURGE_DEFAULTS.omega_o,
+            SURGE_DEFAULTS.b0, SURGE_DEFAULTS.kp) == (0.009, 0.1, 3.5, 0.02, 6.25)
+    assert (HEADING_DEFAULTS.delta, HEADING_DEFAULTS.h0, HEADING_DEFAULTS.omega_o,
+            HEADING_DEFAULTS.b0, HEADING_DEFAULTS.kp, HEADING_DEFAULTS.kd) == (
+                0.08, 0.1, 4.0, 0.28, 16.0, 9.6)
+    assert (DEPTH_DEFAULTS.delta, DEPTH_DEFAULTS.h0, DEPTH_DEFAULTS.omega_o,
+            DEPTH_DEFAULTS.b0, DEPTH_DEFAULTS.kp, DEPTH_DEFAULTS.kd) == (
+                0.02, 0.1, 5.0, 0.28, 16.0, 9.6)
+    for p, limit in [(SURGE_DEFAULTS, 1.0), (HEADING_DEFAULTS, 0.3), (DEPTH_DEFAULTS, 0.6)]:
+        assert (p.period, p.effort_min, p.effort_max) == (0.05, -limit, limit)
+
+
+@pytest.mark.parametrize('name, defaults', [
+    ('surge_controller', SURGE_DEFAULTS), ('heading_controller', HEADING_DEFAULTS),
+    ('depth_controller', DEPTH_DEFAULTS)])
+def test_config_files_hold_the_defaults(name, defaults):
+    doc = yaml.safe_load((CONFIG / f'{name}.yaml').read_text())
+    assert from_mapping(AdrcParams, algorithm_parameters(ros_parameters(doc))) == defaults
+
+
+@pytest.mark.parametrize('kwargs, match', [
+    ({'b0': 0.0}, 'b0'), ({'omega_o': -1.0}, 'omega_o'), ({'period': 0.0}, 'period'),
+    ({'effort_min': 1.0, 'effort_max': -1.0}, 'must not exceed'),
+    ({'omega_o': 50.0}, 'Euler'), ({'kp': float('nan')}, 'finite')])
+def test_invalid_params_raise(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        dataclasses.replace(HEADING_DEFAULTS, **kwargs)
+
+
+def test_wrap_to_pi():
+    assert wrap_to_pi(math.pi) == pytest.approx(math.pi)
+    assert wrap_to_pi(-math.pi) == pytest.approx(math.pi)
+    assert wrap_to_pi(0.1 - 6.2) == pytest.approx(0.1 - 6.2 + 2 * math.pi)
+    assert wrap_to_pi(7 * math.pi + 0.3) == pytest.approx(-math.pi + 0.3)
+    assert -math.pi < wrap_to_pi(-3 * math.pi) <= math.pi
+
+
+def test_reset_and_state():
+    c = HeadingADRC()
+    c.reset(0.4)
+    s = c.state
+    assert isinstance(s, ControllerStateData)
+    assert (s.td_position, s.td_rate, s.zeta1, s.zeta2, s.zeta3) == (0.4, 0, 0.4, 0, 0)
+    surge = SurgeADRC()
+    assert surge.update(0.08, 0.0) == 0.0       # auto-reset; the TD starts at u = 0
+    for _ in range(40):                         # 2 s against a plant that does not move
+        tau = surge.update(0.08, 0.0)
+    st = surge.state
+    assert st.zeta3 == 0.0 and st.applied_effort == tau and st.td_position > 0.0
+    assert st.raw_effort > st.applied_effort == SURGE_DEFAULTS.effort_max   # saturated
+    with pytest.raises(ValueError, match='finite'):
+        surge.update(float('nan'), 0.0)
+
+
+def test_deterministic():
+    a = run_second_order(HeadingADRC(), 0.45, 1.0, 10.0)[1]
+    b = run_second_order(HeadingADRC(), 0.45, 1.0, 10.0)[1]
+    assert np.array_equal(a, b)
+
+
+# ---------------------------------------------------------------- step responses
+# Plants: surge u' = b tau - 0.12 u (d11/m11), heading psi'' = b tau - 0.32 r (d44/m44),
+# depth z'' = b tau - 0.2 w (d33/m33), true b = k b0, default (Table I) parameters.
+# Bounds (stated): surge overshoot <= 2 %, 2 %-settling <= 10 s (30 s at 0.5 b0, where
+# holding 0.08 m/s needs 0.96 N of the 1 N limit); heading overshoot <= 10 %, settling to
+# 0.02 rad <= 15 s; depth overshoot <= 2 %, settling to 6 mm <= 10 s.
+@pytest.mark.parametrize('k', GAINS, ids=lambda k: f'b={k}b0')
+def test_surge_step(k):
+    t, u, tau = run_first_order(SurgeADRC(), k * SURGE_DEFAULTS.b0, 0.08, 40.0)
+    assert u.max() <= 0.08 * 1.02
+    assert settling_time(t, u, 0.08, 0.02 * 0.08) <= (30.0 if k < 1 else 10.0)
+    assert np.abs(tau).max() <= 1.0
+
+
+@pytest.mark.parametrize('k', GAINS, ids=lambda k: f'b={k}b0')
+def test_heading_step(k):
+    t, psi, tau = run_second_order(HeadingADRC(), k * HEADING_DEFAULTS.b0, 1.0, 40.0)
+    assert psi.max() <= 1.10
+    assert settling_time(t, psi, 1.0, 0.02) <= 15.0
+    assert np.abs(tau).max() <= 0.3
+
+
+@pytest.mark.parametrize('k', GAINS, ids=lambda k: f'b={k}b0')
+def test_depth_step(k):
+    t, z, tau = run_second_order(DepthADRC(), k * DEPTH_DEFAULTS.b0, 0.3, 40.0, y0=0.0,
+                                 d=0.2)
+    assert z.max() <= 0.3 * 1.02
+    assert settling_time(t, z, 0.3, 0.006) <= 10.0
+
+
+@pytest.mark.parametrize('k', GAINS, ids=lambda k: f'b={k}b0')
+def test_heading_rejects_constant_disturbance(k):
+    # 0.005 N m bias on m44 = 2.2 kg m^2: f = 0.0023 rad/s^2; zero steady error.
+    t, psi, _ = run_second_order(HeadingADRC(), k * 0.28, 0.5, 60.0, f=0.005 / 2.2)
+    assert abs(psi[-1] - 0.5) < 1e-3
+
+
+# ---------------------------------------------------------------- heading wrap
+@pytest.mark.parametrize('psi_d', [0.1, 0.1 + 2 * math.pi, 0.1 - 2 * math.pi])
+def test_heading_turns_the_short_way_across_zero(psi_d):
+    """psi = 6.2 rad -> psi_d = 0.1 rad is +0.183 rad, not -6.1 rad."""
+    t, psi, _ = run_second_order(HeadingADRC(), 0.45, psi_d, 30.0, y0=6.2, wrap=True)
+    target = 0.1 + 2 * math.pi
+    assert psi.min() >= 6.2 - 1e-3                 # never turns the long way
+    assert psi.max() <= target + 0.1 * 0.183      # overshoot <= 10 % of the turn
+    assert abs(psi[-1] - target) < 2e-3
+
+
+def test_heading_tracks_a_reference_rotating_through_2pi():
+    """psi_d(t) = 6.0 + 0.05 t (mod 2 pi) for 60 s: three crossings are not needed, one is."""
+    def ref(t):
+        return math.fmod(6.0 + 0.05 * t, 2 * math.pi)
+    t, psi, _ = run_second_order(HeadingADRC(), 0.45, ref, 60.0, y0=6.0, wrap=True)
+    err = np.array([wrap_to_pi(ref(tt) - p) for tt, p in zip(t, psi)])
+    assert np.abs(err[t > 20]).max() < 0.05
+    assert psi.max() - psi.min() < 0.05 * 60 + 0.1       # no extra revolution
+
+
+def test_heading_many_revolutions_stay_bounded():
+    c = HeadingADRC()
+    states = []
+    ref = lambda t: math.fmod(0.2 * t, 2 * math.pi)   # noqa: E731, a full turn every 31 s
+    run_second_order(c, 0.45, ref, 200.0, wrap=True, states=states)
+    assert max(abs(s.zeta1) for s in states) < 3 * math.pi
+    assert max(abs(s.td_position) for s in states) < 3 * math.pi
+
+
+# ---------------------------------------------------------------- saturation, no windup
+class _SaturationUnaware:
+    """Baseline with windup: the controller believes its effort is unlimited (its ESO is
+    fed the raw effort) while the actuator clips it."""
+
+    def __init__(self, cls, params):
+        self._limit = params.effort_max
+        self._c = cls(dataclasses.replace(params, effort_min=-1e6, effort_max=1e6))
+
+    def update(self, reference, measurement):
+        return float(np.clip(self._c.update(reference, measurement), -self._limit,
+                             self._limit))
+
+    @property
+    def state(self):
+        return self._c.state
+
+
+@pytest.mark.parametrize('cls, params, b, d, ref', [
+    (HeadingADRC, HEADING_DEFAULTS, 0.45, 0.32, 1.0),
+    (DepthADRC, DEPTH_DEFAULTS, 0.28, 0.2, 0.3)], ids=['heading', 'depth'])
+def test_no_windup_after_10s_blocked(cls, params, b, d, ref):
+    """Plant blocked for 10 s with the full step error, effort pinned at the limit.
+
+    Fed the applied effort, the ESO's disturbance estimate settles at -b0 tau_max (what
+    makes b0 tau + f = 0 for the blocked plant) and stays bounded; on release the
+    response overshoots at most 5 % of the step more than the unblocked step response
+    (windup-free expectation).  The saturation-unaware baseline overshoots > 100 %.
+    """
+    states = []
+    t, y, tau = run_second_order(cls(params), b, ref, 40.0, d=d, blocked_until=10.0,
+                                 states=states)
+    blocked = t <= 10.0
+    assert np.all(np.abs(tau[blocked][20:]) == params.effort_max)     # saturated
+    z3 = np.array([s.zeta3 for s in states])
+    assert z3[blocked][-1] == pytest.approx(-params.b0 * params.effort_max, rel=0.02)
+    assert np.abs(z3).max() <= 1.5 * params.b0 * params.effort_max
+    assert max(abs(s.zeta2) for s in states) <= 0.5
+    _, y_free, _ = run_second_order(cls(params), b, ref, 30.0, d=d)
+    assert y.max() - ref <= (y_free.max() - ref) + 0.05 * ref
+    assert settling_time(t, y, ref, 0.02 * ref) <= 10.0 + 10.0
+    _, y_wound, _ = run_second_order(_SaturationUnaware(cls, params), b, ref, 40.0, d=d,
+                                     blocked_until=10.0)
+    assert y_wound.max() - ref > 1.0 * ref
+
+
+def test_surge_no_windup_against_unreachable_reference():
+    """0.5 m/s (unreachable: 1 N holds 0.33 m/s) for 10 s, then back to 0.08 m/s."""
+    c = SurgeADRC()
+    states = []
+    u, rows = 0.0, []
+    for k in range(int(40 / H)):
+        ref = 0.5 if k * H < 10 else 0.08
+        tau = c.update(ref, u)
+        states.append(c.state)
+        for _ in range(10):
+            u += H / 10 * (0.04 * tau - 0.12 * u)
+        rows.append((k * H + H, u))
+    t, u = np.array(rows).T
+    after = t > 10
+    # windup-free: speed falls back to 0.08 m/s once the reference does; at most the
+    # undershoot of a fresh 0.08 m/s approach plus the 1 N braking limit
+    assert settling_time(t, u, 0.08, 0.0016) <= 10 + 25
+    assert u[after].min() >= 0.08 * 0.95
+    assert max(abs(s.zeta2) for s in states) <= 0.04 * 1.0 + 0.12 * 0.34 + 0.02 * 1.0

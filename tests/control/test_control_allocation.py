@@ -1,0 +1,265 @@
+"""Fuzzy fin allocation (Sec. III-B): engine, rule base, and the four principles."""
+import dataclasses
+import itertools
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from robcutt_common.fin import FinSetpoint
+from robcutt_common.spec import algorithm_parameters, from_mapping, ros_parameters
+from robcutt_control.allocation import AllocationParams, FinAllocator
+from robcutt_control.allocation.fuzzy import (
+    MamdaniEngine, OutputVariable, Rule, triangular_partition)
+from robcutt_control.allocation.rules import IN_TERMS, format_rule_table, model_forces
+
+CONFIG = Path(__file__).resolve().parents[2] / 'robcutt_control' / 'config'
+P = AllocationParams()
+FL, FR, A, PHI, TH = range(5)
+
+
+@pytest.fixture(scope='module')
+def alloc():
+    return FinAllocator(P)
+
+
+@pytest.fixture(scope='module')
+def grid(alloc):
+    """21^3 demands from -1.5 to +1.5 times the input scales (out of range included)."""
+    g = np.linspace(-1.5, 1.5, 21)
+    u, r, w = (a.ravel() for a in np.meshgrid(g * P.surge_force_max, g * P.yaw_moment_max,
+                                              g * P.heave_force_max, indexing='ij'))
+    return u, r, w, alloc.allocate_batch(u, r, w)
+
+
+# ---------------------------------------------------------------- engine
+def test_triangular_membership_by_hand():
+    var = triangular_partition('x', ('N', 'Z', 'P'), (-1.0, 0.0, 2.0))
+    mu = var.membership(np.array([-3.0, -0.25, 0.5, 2.0, 9.0, np.inf, np.nan]))
+    np.testing.assert_allclose(mu, [
+        [1, 0, 0],            # left shoulder beyond its centre
+        [0.25, 0.75, 0],      # between -1 and 0
+        [0, 0.75, 0.25],      # between 0 and 2: Z falls over 2 units
+        [0, 0, 1],
+        [0, 0, 1],            # right shoulder
+        [0, 0, 1],
+        [0, 0, 0]])           # NaN fires nothing
+
+
+def test_max_min_and_weighted_average_by_hand():
+    a = triangular_partition('a', ('L', 'H'), (0.0, 1.0))
+    b = triangular_partition('b', ('L', 'H'), (0.0, 1.0))
+    out = OutputVariable('y', ('S', 'B'), (10.0, 20.0))
+    rules = [Rule(('L', 'L'), ('S',)), Rule(('L', 'H'), ('B',)),
+             Rule(('H', 'L'), ('B',)), Rule(('H', 'H'), ('B',))]
+    eng = MamdaniEngine([a, b], [out], rules)
+    # a = 0.3: L 0.7, H 0.3; b = 0.6: L 0.4, H 0.6
+    # firing (min): LL 0.4, LH 0.6, HL 0.3, HH 0.3 -> S: 0.4, B: max(0.6, 0.3, 0.3) = 0.6
+    # y = (0.4*10 + 0.6*20) / (0.4 + 0.6) = 16
+    y, fired = eng.evaluate([0.3, 0.6])
+    assert fired and y[0] == pytest.approx(16.0)
+    y, fired = eng.evaluate([np.nan, 0.6])
+    assert not fired and np.isnan(y[0])
+
+
+def test_engine_rejects_unknown_terms():
+    a = triangular_partition('a', ('L', 'H'), (0.0, 1.0))
+    with pytest.raises(ValueError, match='unknown term'):
+        MamdaniEngine([a], [OutputVariable('y', ('S',), (0.0,))], [Rule(('X',), ('S',))])
+
+
+# ---------------------------------------------------------------- parameters, rule base
+def test_config_file_holds_the_defaults():
+    doc = yaml.safe_load((CONFIG / 'fin_allocation.yaml').read_text())
+    assert from_mapping(AllocationParams, algorithm_parameters(ros_parameters(doc))) == P
+
+
+@pytest.mark.parametrize('kwargs, match', [
+    ({'amplitude_min': 0.6}, 'must not exceed'), ({'phase_nominal': 1.2}, 'must not exceed'),
+    ({'cruise_frequency': 3.0}, 'freq_max'), ({'freq_max': -1.0}, 'freq_max'),
+    ({'surge_force_max': 0.3}, 'cruise force')])
+def test_invalid_params_raise(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        FinAllocator(dataclasses.replace(P, **kwargs))
+
+
+def test_rule_table_complete_and_symmetric(alloc):
+    rules = {r.antecedent: r.consequent for r in alloc.engine.rules}
+    assert len(alloc.engine.rules) == len(rules) == 7 ** 3
+    assert set(rules) == set(itertools.product(IN_TERMS, repeat=3))
+    mirror = dict(zip(IN_TERMS, IN_TERMS[::-1]))
+    flip = {t: ('N' + t[1:] if t[0] == 'P' else 'P' + t[1:]) if t != 'ZE' else t
+            for t in alloc.engine.outputs[1].term_names}
+    for (su, sr, sw), (fc, fd, a, ph, th) in rules.items():
+        # consequents: F_c, F_d, A, phi, theta_B.  The yaw mirror swaps the fins (F_d
+        # changes sign), the heave mirror flips theta_B; F_d has the sign of the yaw term.
+        assert rules[(su, mirror[sr], sw)] == (fc, flip[fd], a, ph, th)
+        assert rules[(su, sr, mirror[sw])][4] == mirror[th]
+        assert fd[0] == {'N': 'N', 'P': 'P', 'Z': 'Z'}[sr[0]]
+    assert rules[('ZE', 'ZE', 'ZE')] == ('ZE', 'ZE', 'SM', 'SM', 'ZE')
+    assert rules[('PS', 'ZE', 'ZE')][:2] == ('P3', 'ZE')           # cruise: F_c = 0.75 Hz
+    text = format_rule_table(alloc.engine, 'PM')
+    assert 'P5/ZE NO SM PB' in text and len(text.splitlines()) == 9
+
+
+# ---------------------------------------------------------------- limits, neutral, batch
+def test_all_outputs_within_limits_on_dense_grid(grid):
+    *_, y = grid
+    assert np.all(np.isfinite(y))
+    assert np.all(np.abs(y[:, [FL, FR]]) <= P.freq_max)
+    assert np.all((y[:, A] >= P.amplitude_min) & (y[:, A] <= P.amplitude_max))
+    assert np.all((y[:, PHI] >= P.phase_min) & (y[:, PHI] <= P.phase_max))
+    assert np.all(np.abs(y[:, TH]) <= P.deflection_max)
+
+
+@pytest.mark.parametrize('demand', [(math.nan, 0.0, 0.0), (0.2, math.nan, 0.1),
+                                    (0.2, 0.1, math.nan), (math.nan,) * 3])
+def test_nan_input_gives_neutral_command(alloc, demand):
+    assert alloc.allocate(*demand) == P.neutral() == FinSetpoint(0.0, 0.0, P.amplitude_nominal,
+                                                                 P.phase_nominal, 0.0)
+
+
+def test_infinite_inputs_saturate(alloc):
+    sp = alloc.allocate(math.inf, -math.inf, math.inf)
+    assert sp.is_finite()
+    assert sp == alloc.allocate(1e3, -1e3, 1e3)
+    assert sp.deflection == pytest.approx(P.deflection_max)
+
+
+def test_batch_equals_per_sample(alloc):
+    rng = np.random.default_rng(7)
+    tau = rng.uniform(-1.2, 1.2, (200, 3)) * [1.0, 0.3, 0.6]
+    tau[5] = [np.nan, 0.1, 0.1]
+    batch = alloc.allocate_batch(tau[:, 0], tau[:, 1], tau[:, 2])
+    single = np.array([alloc.allocate(*row).as_tuple() for row in tau])
+    np.testing.assert_allclose(batch, single, rtol=1e-12, atol=1e-12)
+
+
+def test_single_evaluation_is_fast(alloc):
+    times = []
+    for _ in range(200):
+        t0 = time.perf_counter()
+        alloc.allocate(0.3, 0.1, 0.2)
+        times.append(time.perf_counter() - t0)
+    assert np.median(times) < 1e-3
+
+
+# ---------------------------------------------------------------- principle 1: heave
+@pytest.mark.parametrize('tau_u', [0.0, 0.22, 0.5, 1.0, -0.5, -1.0])
+@pytest.mark.parametrize('tau_r', [0.0, 0.1, -0.2])
+def test_deflection_grows_with_heave_and_has_the_heave_sign(alloc, tau_u, tau_r):
+    for sign in (1.0, -1.0):
+        tw = sign * np.linspace(0.0, 0.9, 91)
+        y = alloc.allocate_batch(np.full_like(tw, tau_u), np.full_like(tw, tau_r), tw)
+        assert np.all(np.diff(np.abs(y[:, TH])) >= -1e-12)            # monotone
+        assert np.abs(y[-1, TH]) == pytest.approx(P.deflection_max)
+        # the deflection, with the sign of the common thrust, has the demanded heave sign;
+        # so does the heave force of the design model (at rest: thrust sign = wave sign)
+        x, _, z = model_forces(P, y[:, FL], y[:, FR], y[:, PHI], y[:, TH], speed=0.0)
+        s_common = np.sign(x)   # cos(theta) > 0: sign of T_L + T_R
+        nz = tw != 0
+        assert np.all(np.sign(y[nz, TH]) * s_common[nz] == sign)
+        assert np.all(np.sign(z[nz]) == sign)
+        if tau_u >= 0.22:       # and at cruise speed from the cruise surge force up
+            z_c = model_forces(P, y[:, FL], y[:, FR], y[:, PHI], y[:, TH])[2]
+            assert np.all(np.sign(z_c[nz]) == sign)
+
+
+# ---------------------------------------------------------------- principle 2 and yaw sign
+def test_yaw_sign_sets_frequency_difference_sign(grid, alloc):
+    u, r, w, y = grid
+    d = y[:, FL] - y[:, FR]
+    assert np.all(np.sign(d) == np.sign(r))
+    # also for very small yaw demands
+    g = np.linspace(-1.2, 1.2, 13)
+    uu, ww, rr = (a.ravel() for a in np.meshgrid(g, g * 0.6, [1e-4, 3e-3, -1e-4, -3e-3]))
+    y2 = alloc.allocate_batch(uu, rr, ww)
+    assert np.all(np.sign(y2[:, FL] - y2[:, FR]) == np.sign(rr))
+
+
+@pytest.mark.parametrize('tau_r', [0.05, 0.1, -0.1])
+def test_small_yaw_large_surge_same_wave_direction(alloc, tau_r):
+    sp = alloc.allocate(1.0, tau_r, 0.0)
+    assert sp.freq_left > 0.0 and sp.freq_right > 0.0
+    assert np.sign(sp.freq_left - sp.freq_right) == np.sign(tau_r)
+
+
+def test_large_yaw_alone_counter_runs_fins(alloc):
+    sp = alloc.allocate(0.0, 0.3, 0.0)
+    assert sp.freq_left > 0.0 > sp.freq_right
+
+
+# ---------------------------------------------------------------- principle 3: priority
+@pytest.mark.parametrize('tau_r, tau_w', [(0.3, 0.0), (0.2, 0.0), (0.3, 0.2), (0.2, 0.4),
+                                          (0.3, 0.6), (-0.3, -0.6)])
+def test_heading_and_depth_have_priority_over_surge(alloc, tau_r, tau_w):
+    """Full surge demand on top of large yaw / heave demands: the surge contribution to
+    the mean frequency drops below 40 % of its value alone (1.58 Hz), while the
+    differential frequency and the deflection of the yaw/heave-only command are kept."""
+    def mean_f(sp):
+        return 0.5 * (sp.freq_left + sp.freq_right)
+    alone = mean_f(alloc.allocate(1.0, 0.0, 0.0)) - mean_f(alloc.allocate(0.0, 0.0, 0.0))
+    busy_sp = alloc.allocate(1.0, tau_r, tau_w)
+    ref_sp = alloc.allocate(0.0, tau_r, tau_w)
+    busy = mean_f(busy_sp) - mean_f(ref_sp)
+    assert alone > 1.0                          # Hz of common frequency for 1 N surge
+    assert busy < 0.4 * alone                   # surge contribution reduced
+    assert abs(busy_sp.freq_left - busy_sp.freq_right) >= \
+        0.98 * abs(ref_sp.freq_left - ref_sp.freq_right)       # yaw kept
+    assert abs(busy_sp.deflection) >= 0.98 * abs(ref_sp.deflection)   # heave kept
+    if tau_w:
+        assert abs(busy_sp.deflection) == pytest.approx(P.deflection_max)
+
+
+# ---------------------------------------------------------------- principle 4: small demands
+def test_small_surge_and_yaw_heave_sets_the_rest(alloc):
+    tw = np.linspace(0.0, 0.6, 31)
+    y = alloc.allocate_batch(np.zeros_like(tw), np.zeros_like(tw), tw)
+    assert tuple(y[0]) == (0.0, 0.0, P.amplitude_min, P.phase_min, 0.0)   # at rest
+    np.testing.assert_allclose(y[:, PHI], P.phase_min)      # small phase difference
+    for k in (FL, A, TH):                                  # grow with the heave demand
+        assert np.all(np.diff(y[:, k]) >= -1e-12)
+    assert y[-1, FL] > 1.0 and y[-1, A] == pytest.approx(P.amplitude_nominal)
+    np.testing.assert_array_equal(y[:, FL], y[:, FR])
+    # with surge or yaw demanded the phase difference is nominal
+    assert alloc.allocate(0.5, 0.0, 0.0).phase == pytest.approx(P.phase_nominal)
+    assert alloc.allocate(0.0, -0.2, 0.0).phase == pytest.approx(P.phase_nominal)
+
+
+# ---------------------------------------------------------------- produced vs demanded
+def test_cruise_point_reproduces_the_cruise_force(alloc):
+    sp = alloc.allocate(0.22, 0.0, 0.0)
+    assert sp.freq_left == pytest.approx(P.cruise_frequency, abs=0.01)
+    x, n, z = model_forces(P, sp.freq_left, sp.freq_right, sp.phase, sp.deflection)
+    assert x == pytest.approx(0.22, rel=0.05) and n == 0.0 and z == 0.0
+
+
+@pytest.mark.parametrize('axis, values, rel', [
+    (0, [0.4, 0.6, 0.8, 1.0, -0.2, -0.6, -1.0], 0.20),
+    (1, [0.12, 0.18, 0.24, 0.3, -0.12, -0.3], 0.10),
+    (1, [0.06, -0.06], 0.25),
+    (2, [0.2, 0.4, 0.6, -0.2, -0.6], 0.20)], ids=['surge', 'yaw', 'small-yaw', 'heave'])
+def test_produced_force_near_demand_at_cruise(alloc, axis, values, rel):
+    """Demand on one axis on top of the cruise surge force, design model at cruise speed."""
+    for v in values:
+        tau = [0.22, 0.0, 0.0]
+        tau[axis] = v
+        sp = alloc.allocate(*tau)
+        produced = model_forces(P, sp.freq_left, sp.freq_right, sp.phase, sp.deflection)
+        assert produced[axis] == pytest.approx(v, rel=rel)
+
+
+def test_surge_map_is_monotone(alloc):
+    tu = np.linspace(-1.5, 1.5, 301)
+    y = alloc.allocate_batch(tu, 0.0 * tu, 0.0 * tu)
+    assert np.all(np.diff(y[:, FL]) >= -1e-12)
+    x0 = model_forces(P, y[:, FL], y[:, FR], y[:, PHI], y[:, TH], speed=0.0)[0]
+    assert np.all(np.diff(x0) >= -1e-9) and np.all(np.sign(x0) == np.sign(tu))
+    # at cruise speed too, apart from |tau_u| < 0.1 N where waves slower than the
+    # water (F < u/lambda = 0.12 Hz) drag
+    x = model_forces(P, y[:, FL], y[:, FR], y[:, PHI], y[:, TH])[0]
+    big = np.abs(tu) >= 0.1
+    assert np.all(np.diff(x[big]) >= -1e-9) and np.all(np.sign(x[big]) == np.sign(tu[big]))
