@@ -1,0 +1,84 @@
+# Simulated RobCutt-II (robcutt_sim): plant, fins, disturbances, tracking system.
+# ROS 2 parameter-file layout; the pure modules read the same file through
+# robcutt_sim.vehicle.VehicleParams.from_file. SI units throughout, angles in rad.
+# Basis of the numbers: shared/notes/simulator-parameters.md (an estimate scaled from open
+# small-vehicle models: the paper's refs [24], [25], [27] are not public) unless said otherwise.
+/**:
+  ros__parameters:
+    period: 0.05            # [s] control period h, paper Sec. VI
+    substeps: 10            # [-] fixed RK4 sub-steps per period (dt = 5 ms)
+    initial_pose: [0.498, 0.592, 0.348, 6.172]   # [m, m, m, rad] (x, y, z, psi), Sec. VI exp. 1
+    initial_velocity: [0.0, 0.0, 0.0, 0.0]       # [m/s, m/s, m/s, rad/s] (u, v, w, r)
+    command_timeout: 0.25   # [s] older fin commands are replaced by the safe command (5 periods)
+
+    plant:                  # eq. (1), M and D
+      m11: 25.0             # [kg] 22 kg vehicle + ~3 kg surge added mass (Lamb k1 ~ 0.1)
+      m22: 42.0             # [kg] sway added mass ~ 0.85 x displaced mass
+      m24: 0.6              # [kg m] m x_g, manipulator forward (x_g ~ 0.03 m)
+      m33: 50.0             # [kg] flat body with horizontal fins: large heave added mass
+      m44: 2.2              # [kg m^2] I_zz ~ 1.55 + N_rdot ~ 0.5
+      d11: 3.0              # [kg/s] drag ~ 0.12 N at 0.07 m/s (C_D ~ 1, 0.05 m^2) + friction
+      d22: 10.0             # [kg/s] sway/surge damping ratio ~ 3-6 in small-ROV data
+      d24: 0.3              # [kg m/s] small fore-aft asymmetry; D stays positive definite
+      d42: 0.3              # [kg m/s] = d24
+      d33: 10.0             # [kg/s] ~ 0.3 m^2 plan area
+      d44: 0.7              # [N m s] yaw time constant ~ 3 s
+
+    fins:                   # quasi-steady blade-element thrust, robcutt_sim.fins
+      thrust_coefficient: 0.28   # [N/Hz^2] K_T per fin at n = 1, A = 30 deg (Lighthill order)
+      amplitude_ref: 0.5235987755982988  # [rad] 30 deg; K_T scales as (A/A_ref)^2 (assumption)
+      fin_length: 0.60      # [m] L_f, undulating length
+      n_rays: 10            # [-] N_r; waves n = (N_r - 1) phi / (2 pi)
+      thrust_arm: 0.17      # [m] y_f, thrust lines at +-0.17 m
+      heave_efficiency: 0.7 # [-] kappa_z; Z = +kappa_z (T_L+T_R) sin(theta_B), z down (paper's
+                            #     sign; the notes' minus sign is the z-up form of the same)
+      thrust_lag: 0.5       # [s] first-order lag of each fin's thrust (~ one fin cycle)
+      ripple_amplitude: 0.0 # [-] relative thrust ripple at 2F (off)
+      freq_max: 2.5         # [Hz] |F| limit
+      freq_rate_max: 2.0    # [Hz/s] frequency rate limit
+      amplitude_min: 0.5235987755982988  # [rad] 30 deg: the paper keeps A = 30 deg (Sec. VI)
+      amplitude_max: 0.5235987755982988  # [rad] 30 deg
+      phase_min: 0.5235987755982988      # [rad] 30 deg (n >= 0.75; below ~2/3 wave, mostly heave)
+      phase_max: 1.0471975511965976      # [rad] 60 deg
+      deflection_max: 0.5235987755982988 # [rad] 30 deg, |theta_B| (Sec. VI: within +-30 deg)
+      deflection_rate_max: 1.0471975511965976  # [rad/s] 60 deg/s slew
+      phase_initial: 0.6981317007977318  # [rad] 40 deg: n = 1, where K_T is given
+
+    disturbances:           # tuples ordered (surge, sway, heave, yaw) [N, N, N, N m]
+      enabled: true
+      scale: 1.0            # [-] factor on all forces and the current speed
+      bias: [0.02, 0.0, 0.03, 0.005]           # signed; heave > 0: slightly heavy (sinks)
+      gm_sigma: [0.02, 0.02, 0.01, 0.003]      # Gauss-Markov stationary std
+      gm_corr_time: [20.0, 20.0, 20.0, 20.0]   # [s] notes: 10-30 s
+      wave_period: 3.0      # [s] reflected waves in a 5 x 4 m pool (estimate: a few s)
+      wave_amplitude0: [0.005, 0.005, 0.003, 0.001]   # amplitude at t = 0 (estimate)
+      wave_growth: [5.0e-5, 5.0e-5, 3.0e-5, 1.0e-5]   # [per s] grows with run time (estimate:
+                                                      #  ~x4 after 300 s, a two-lap run)
+      wave_amplitude_max: [0.03, 0.03, 0.02, 0.005]   # cap (estimate: ~ the bias level)
+      current_speed: 0.005  # [m/s] notes: up to 0.01 m/s
+      current_direction: 0.0               # [rad] mean direction it flows toward, from +x
+      current_direction_sigma: 0.3         # [rad] Gauss-Markov wander of the direction
+      current_direction_corr_time: 60.0    # [s] slow variation (estimate)
+
+    tracking:               # global visual tracking system, paper Sec. VI
+      sigma_xy: 0.007       # [m] notes: 5-10 mm at 20 Hz
+      sigma_z: 0.003        # [m] notes: 2-5 mm
+      sigma_psi: 0.026179938779914945 # [rad] 1.5 deg; notes: 1-2 deg
+      latency: 0.075        # [s] notes: 50-100 ms
+      dropout_probability: 0.01   # [-] notes: ~1 % dropouts
+      burst_probability: 0.0      # [-] dropout bursts off
+      burst_duration: 0.5         # [s] length of a burst when on
+      outlier_probability: 0.0    # [-] xy outliers off
+      outlier_sigma: 0.05         # [m] extra xy error of an outlier when on
+      velocity_filter_time_constant: 0.3  # [s] low-pass on differenced velocities; 0 = the
+                                          #     paper's plain backward difference (Fig. 11)
+      max_velocity_gap: 1.0       # [s] longer gaps restart the differentiation
+      history_length: 2.0         # [s] true-state history kept for the latency
+
+    node:                   # node adapter (robcutt_sim.nodes.vehicle_node)
+      seed: 1               # seed of the disturbance and tracking-noise streams
+      clock_mode: realtime  # realtime (wall clock, 20 Hz) or lockstep (publish /clock, wait for fins)
+      lockstep_timeout: 2.0 # [s] wall time to wait for the fin command of a step
+      startup_timeout: 60.0 # [s] wall time to wait for the graph to answer the first pose
+      resend_period: 0.2    # [s] re-send period of the first pose in lockstep
+      max_steps: 0          # stop after this many steps (0: run until shut down)

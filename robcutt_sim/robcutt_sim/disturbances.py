@@ -1,0 +1,140 @@
+"""Environmental disturbances of the simulated pool: tau_d of eq. (1) and a slow current.
+
+The paper (Sec. VI) tested in a 5 x 4 x 1.1 m indoor pool and blames reflected waves for the
+larger error on its second lap.  Models, per axis (surge, sway, heave, yaw):
+
+* bias + first-order Gauss-Markov noise b' = -b/T_c + w, stationary std sigma, correlation time
+  T_c.  Discretised exactly: b_{k+1} = e^{-dt/T_c} b_k + sigma sqrt(1 - e^{-2 dt/T_c}) n_k,
+  n_k ~ N(0, 1); the process starts from its stationary distribution.
+* reflected-wave force a(t) sin(2 pi t / T_w + phi_axis), amplitude a(t) = min(a0 + g t, a_max)
+  growing with run time, random phase phi_axis per axis;
+* a slow horizontal current of constant speed whose direction (earth frame, from +x toward +y,
+  the direction it flows toward) is a Gauss-Markov process about its mean.
+
+Defaults: shared/notes/simulator-parameters.md (biases and sigmas, T_c 10-30 s, current up to
+0.01 m/s); the wave numbers are estimates (see config/vehicle.yaml).  A positive heave bias
+means +z, i.e. the vehicle is slightly heavy and sinks.
+``enabled`` switches everything off (zero force, zero current); ``scale`` multiplies all forces
+and the current speed.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from robcutt_common.spec import param, validate
+
+_AXES = '(surge, sway, heave, yaw)'
+_UNITS = 'N, N, N, N*m'
+
+
+@dataclasses.dataclass(frozen=True)
+class DisturbanceParams:
+    """Disturbance models; 4-element tuples are ordered (surge, sway, heave, yaw)."""
+
+    enabled: bool = param(True, 'master switch of all disturbances and the current')
+    scale: float = param(1.0, 'factor on all disturbance forces and the current speed', '',
+                         min=0.0)
+    bias: tuple = param((0.02, 0.0, 0.03, 0.005), f'constant force bias {_AXES}', _UNITS)
+    gm_sigma: tuple = param((0.02, 0.02, 0.01, 0.003),
+                            f'Gauss-Markov stationary std {_AXES}', _UNITS, min=0.0)
+    gm_corr_time: tuple = param((20.0, 20.0, 20.0, 20.0),
+                                f'Gauss-Markov correlation time {_AXES}', 's',
+                                min=0.0, min_exclusive=True)
+    wave_period: float = param(3.0, 'period of the reflected-wave force', 's',
+                               min=0.0, min_exclusive=True)
+    wave_amplitude0: tuple = param((0.005, 0.005, 0.003, 0.001),
+                                   f'reflected-wave amplitude at t = 0 {_AXES}', _UNITS, min=0.0)
+    wave_growth: tuple = param((5e-5, 5e-5, 3e-5, 1e-5),
+                               f'growth of the reflected-wave amplitude {_AXES}',
+                               'N/s, N/s, N/s, N*m/s', min=0.0)
+    wave_amplitude_max: tuple = param((0.03, 0.03, 0.02, 0.005),
+                                      f'cap of the reflected-wave amplitude {_AXES}', _UNITS,
+                                      min=0.0)
+    current_speed: float = param(0.005, 'speed of the slow current', 'm/s', min=0.0, max=0.05)
+    current_direction: float = param(0.0, 'mean direction the current flows toward, from +x '
+                                     'toward +y', 'rad')
+    current_direction_sigma: float = param(0.3, 'Gauss-Markov std of the current direction; '
+                                           '0 keeps it constant', 'rad', min=0.0)
+    current_direction_corr_time: float = param(60.0, 'correlation time of the current '
+                                               'direction', 's', min=0.0, min_exclusive=True)
+
+    def __post_init__(self):
+        validate(self)
+        for name in ('bias', 'gm_sigma', 'gm_corr_time', 'wave_amplitude0', 'wave_growth',
+                     'wave_amplitude_max'):
+            if len(getattr(self, name)) != 4:
+                raise ValueError(f'DisturbanceParams.{name}: needs 4 values {_AXES}')
+
+
+def gauss_markov_step(x, sigma, corr_time, dt, noise):
+    """Exact discretisation of x' = -x/T + w (stationary std sigma) over ``dt``.
+
+    ``noise`` is a standard-normal draw of the shape of ``x``.
+    """
+    a = np.exp(-dt / np.asarray(corr_time, dtype=float))
+    return a * x + np.asarray(sigma, dtype=float) * np.sqrt(1.0 - a * a) * noise
+
+
+class Disturbances:
+    """Disturbance generator; ``rng`` is a ``numpy.random.Generator`` owned by this object."""
+
+    def __init__(self, params: DisturbanceParams, rng: np.random.Generator):
+        self.params = params
+        self._rng = rng
+        p = params
+        self._gm = np.asarray(p.gm_sigma) * rng.standard_normal(4)
+        self._wave_phase = rng.uniform(0.0, 2.0 * math.pi, 4)
+        self._dir_dev = p.current_direction_sigma * rng.standard_normal()
+
+    @property
+    def gauss_markov(self) -> np.ndarray:
+        """Present Gauss-Markov part of tau_d (unscaled) (4,)."""
+        return self._gm.copy()
+
+    def wave_amplitude(self, t: float) -> np.ndarray:
+        """Reflected-wave amplitude a(t) = min(a0 + g t, a_max) per axis (unscaled)."""
+        p = self.params
+        return np.minimum(np.asarray(p.wave_amplitude0) + np.asarray(p.wave_growth) * t,
+                          np.asarray(p.wave_amplitude_max))
+
+    def wave_force(self, t: float) -> np.ndarray:
+        """Reflected-wave force at time t (unscaled) (4,)."""
+        return self.wave_amplitude(t) * np.sin(2.0 * math.pi * t / self.params.wave_period
+                                               + self._wave_phase)
+
+    @property
+    def current_xy(self) -> np.ndarray:
+        """Present earth-frame current (V_x, V_y) [m/s]."""
+        p = self.params
+        if not p.enabled:
+            return np.zeros(2)
+        direction = p.current_direction + self._dir_dev
+        speed = p.scale * p.current_speed
+        return speed * np.array([math.cos(direction), math.sin(direction)])
+
+    def force(self, t: float) -> np.ndarray:
+        """tau_d (X, Y, Z, N) at time t from the present Gauss-Markov state."""
+        p = self.params
+        if not p.enabled:
+            return np.zeros(4)
+        return p.scale * (np.asarray(p.bias) + self._gm + self.wave_force(t))
+
+    def step(self, t: float, dt: float):
+        """The disturbance to hold over [t, t + dt]; then advance the random processes.
+
+        Returns ``(tau_d (4,), current_xy (2,))``.  The random streams advance identically
+        whether or not the disturbances are enabled.
+        """
+        if not dt > 0.0:
+            raise ValueError(f'Disturbances.step: dt = {dt} s must be > 0')
+        tau_d, current = self.force(t), self.current_xy
+        p = self.params
+        self._gm = gauss_markov_step(self._gm, p.gm_sigma, p.gm_corr_time, dt,
+                                     self._rng.standard_normal(4))
+        self._dir_dev = float(gauss_markov_step(self._dir_dev, p.current_direction_sigma,
+                                                p.current_direction_corr_time, dt,
+                                                self._rng.standard_normal()))
+        return tau_d, current

@@ -1,0 +1,197 @@
+"""Ribbon-fin thrust and the fin driver of the simulated RobCutt-II (Sec. III-B inputs).
+
+The paper maps (F_L, F_R, A, phi, theta_B) to forces by fuzzy inference (Sec. III-B) and gives
+no plant model of the fins.  The simulator uses the quasi-steady blade-element model of
+shared/notes/simulator-parameters.md, per fin i = L, R::
+
+    n   = (N_r - 1) phi / (2 pi)            waves on the fin
+    lam = L_f / n                           wavelength [m]
+    V_i = F_i lam                           wave speed [m/s]
+    s_i = 1 - u / V_i                       slip
+    T_i = K_T (A / A_ref)^2 F_i|F_i| s_i|s_i|
+
+Since F_i s_i = F_i - u/lam, T_i is evaluated as K_T (A/A_ref)^2 q|q| with q = F_i - u/lam,
+which has no division by V_i; a fin at rest (F_i = 0 exactly) gives T_i = 0.  (The limit of the
+formula for F_i -> 0 is a small braking force K_T (u/lam)^2, 0.004-0.009 N at 0.07 m/s; the
+drag of a still fin is taken as part of d11 instead.)
+
+Forces on the body (shared convention, z positive down)::
+
+    X = (T_L + T_R) cos(theta_B)
+    Z = +kappa_z (T_L + T_R) sin(theta_B)
+    N = y_f (T_L - T_R)
+
+The sign of Z is the paper's (Sec. VI: "when the deflection angle was greater than zero, a
+positive heave force was produced"), with +z = deeper.  The notes write Z = -kappa_z(...)sin
+theta_B in a z-up convention; both describe the same physics.  N > 0 (left fin stronger) turns
+the vehicle toward +psi.
+
+Assumptions (documented in config/vehicle.yaml too):
+
+* K_T is given at n = 1 and A = 30 deg; the amplitude dependence K_T (A/A_ref)^2 with
+  A_ref = 30 deg is an assumption (thrust ~ lateral fin velocity squared), and n enters only
+  through the wavelength (slip).
+* Thrust lag: first order on each fin's thrust, time constant ``thrust_lag`` (~ one fin
+  cycle), discretised exactly for a command held over the step.
+* Optional ripple at 2F on each fin's lagged thrust, ``T (1 + a cos(2 theta_i))`` with the
+  fin's wave phase theta_i; sampled once per driver step (default amplitude 0).
+* The driver enforces the actuator limits: |F| <= freq_max with rate limit freq_rate_max,
+  A clipped to [amplitude_min, amplitude_max], phi to [phase_min, phase_max], |theta_B| <=
+  deflection_max with slew limit deflection_rate_max.  A non-finite command is replaced by the
+  safe command (zero frequency, neutral deflection, present A and phi) and counted; the rate
+  limits still apply to it (the actuators cannot stop instantly).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from robcutt_common.fin import FinSetpoint
+from robcutt_common.spec import param, require_ordered, validate
+
+_DEG = math.pi / 180.0
+
+
+@dataclasses.dataclass(frozen=True)
+class FinParams:
+    """Fin geometry, thrust model and actuator limits (notes: simulator-parameters.md)."""
+
+    thrust_coefficient: float = param(
+        0.28, 'K_T per fin at n = 1, A = A_ref (Lighthill elongated-body order)', 'N/Hz^2',
+        min=0.0)
+    amplitude_ref: float = param(30.0 * _DEG, 'A_ref of the (A/A_ref)^2 thrust scaling '
+                                 '(assumption)', 'rad', min=0.0, min_exclusive=True)
+    fin_length: float = param(0.60, 'L_f, undulating length of one fin', 'm',
+                              min=0.0, min_exclusive=True)
+    n_rays: int = param(10, 'N_r, fin rays per fin', '', min=2)
+    thrust_arm: float = param(0.17, 'y_f, lateral offset of each thrust line', 'm', min=0.0)
+    heave_efficiency: float = param(0.7, 'kappa_z, share of deflected thrust producing heave',
+                                    '', min=0.0, max=1.0)
+    thrust_lag: float = param(0.5, 'first-order lag of each fin thrust (~ one fin cycle); '
+                              '0 disables', 's', min=0.0)
+    ripple_amplitude: float = param(0.0, 'relative thrust ripple at 2F', '', min=0.0, max=1.0)
+    freq_max: float = param(2.5, 'limit on |F_L|, |F_R|', 'Hz', min=0.0)
+    freq_rate_max: float = param(2.0, 'rate limit of each fin frequency', 'Hz/s',
+                                 min=0.0, min_exclusive=True)
+    amplitude_min: float = param(30.0 * _DEG, 'lower clip of the wave amplitude A', 'rad',
+                                 min=0.0)
+    amplitude_max: float = param(30.0 * _DEG, 'upper clip of the wave amplitude A', 'rad',
+                                 min=0.0)
+    phase_min: float = param(30.0 * _DEG, 'lower clip of phi (n >= 0.75 waves)', 'rad',
+                             min=0.0, min_exclusive=True)
+    phase_max: float = param(60.0 * _DEG, 'upper clip of phi', 'rad', min=0.0,
+                             min_exclusive=True)
+    deflection_max: float = param(30.0 * _DEG, 'limit on |theta_B|', 'rad', min=0.0)
+    deflection_rate_max: float = param(60.0 * _DEG, 'slew limit of theta_B', 'rad/s',
+                                       min=0.0, min_exclusive=True)
+    phase_initial: float = param(40.0 * _DEG, 'phi at reset (n = 1 wave at N_r = 10)', 'rad',
+                                 min=0.0, min_exclusive=True)
+
+    def __post_init__(self):
+        validate(self)
+        require_ordered(self, 'amplitude_min', 'amplitude_max')
+        require_ordered(self, 'phase_min', 'phase_max')
+
+    def waves(self, phase):
+        """n = (N_r - 1) phi / (2 pi), waves on one fin."""
+        return (self.n_rays - 1) * np.asarray(phase, dtype=float) / (2.0 * math.pi)
+
+    def wavelength(self, phase):
+        """lambda = L_f / n [m]."""
+        return self.fin_length / self.waves(phase)
+
+
+def fin_thrust(freq, amplitude, phase, u, params: FinParams):
+    """Quasi-steady thrust T_i [N] of one fin (broadcasts over array arguments).
+
+    ``freq`` [Hz] (sign = wave direction, > 0 head to tail), ``amplitude`` A [rad],
+    ``phase`` phi [rad] (> 0), ``u`` surge speed through the water [m/s].
+    """
+    freq = np.asarray(freq, dtype=float)
+    lam = params.wavelength(phase)
+    q = freq - np.asarray(u, dtype=float) / lam          # q = F s = F - u/lambda [Hz]
+    k = params.thrust_coefficient * (np.asarray(amplitude, dtype=float)
+                                     / params.amplitude_ref) ** 2
+    thrust = np.where(freq == 0.0, 0.0, k * q * np.abs(q))
+    return thrust if thrust.ndim else float(thrust)
+
+
+def body_forces(thrust_left, thrust_right, deflection, params: FinParams) -> np.ndarray:
+    """(X, Z, N) [N, N, N*m] from the two fin thrusts and theta_B [rad]."""
+    total = thrust_left + thrust_right
+    return np.array([total * math.cos(deflection),
+                     params.heave_efficiency * total * math.sin(deflection),
+                     params.thrust_arm * (thrust_left - thrust_right)])
+
+
+def _toward(current: float, target: float, max_step: float) -> float:
+    return current + min(max(target - current, -max_step), max_step)
+
+
+class FinDriver:
+    """The fins as actuators: limits, rate limits and thrust lag.
+
+    ``step(setpoint, u, dt)`` moves the applied fin state toward the (clipped) setpoint, then
+    advances the lagged per-fin thrust and returns the body forces (X, Z, N).
+    """
+
+    def __init__(self, params: FinParams):
+        self.params = params
+        self.nonfinite_count = 0
+        self.reset()
+
+    def reset(self) -> None:
+        p = self.params
+        amp = min(max(p.amplitude_ref, p.amplitude_min), p.amplitude_max)
+        phase = min(max(p.phase_initial, p.phase_min), p.phase_max)
+        self._applied = FinSetpoint(0.0, 0.0, amp, phase, 0.0)
+        self._thrust = np.zeros(2)       # lagged (T_L, T_R) [N]
+        self._wave_phase = np.zeros(2)   # theta_L, theta_R [rad], for the ripple
+        self.nonfinite_count = 0
+
+    @property
+    def applied(self) -> FinSetpoint:
+        """The fin parameters actually on the fins."""
+        return self._applied
+
+    @property
+    def thrust(self) -> np.ndarray:
+        """Lagged per-fin thrust (T_L, T_R) [N], without ripple."""
+        return self._thrust.copy()
+
+    def _limit(self, sp: FinSetpoint, dt: float) -> FinSetpoint:
+        p, a = self.params, self._applied
+        fmax = p.freq_max
+        df = p.freq_rate_max * dt
+        fl = _toward(a.freq_left, min(max(sp.freq_left, -fmax), fmax), df)
+        fr = _toward(a.freq_right, min(max(sp.freq_right, -fmax), fmax), df)
+        amp = min(max(sp.amplitude, p.amplitude_min), p.amplitude_max)
+        phase = min(max(sp.phase, p.phase_min), p.phase_max)
+        dmax = p.deflection_max
+        defl = _toward(a.deflection, min(max(sp.deflection, -dmax), dmax),
+                       p.deflection_rate_max * dt)
+        return FinSetpoint(fl, fr, amp, phase, defl)
+
+    def step(self, setpoint: FinSetpoint, u: float, dt: float) -> np.ndarray:
+        """Advance ``dt`` [s] holding ``setpoint``; ``u`` [m/s] is the surge speed through
+        the water.  Returns (X, Z, N) [N, N, N*m] to hold over the step."""
+        if not dt > 0.0:
+            raise ValueError(f'FinDriver.step: dt = {dt} s must be > 0')
+        p = self.params
+        if not setpoint.is_finite():
+            self.nonfinite_count += 1
+            setpoint = FinSetpoint.safe(self._applied.amplitude, self._applied.phase)
+        self._applied = a = self._limit(setpoint, dt)
+        target = np.array([fin_thrust(a.freq_left, a.amplitude, a.phase, u, p),
+                           fin_thrust(a.freq_right, a.amplitude, a.phase, u, p)])
+        if p.thrust_lag > 0.0:
+            self._thrust += (1.0 - math.exp(-dt / p.thrust_lag)) * (target - self._thrust)
+        else:
+            self._thrust = target
+        self._wave_phase = np.mod(
+            self._wave_phase + 2.0 * math.pi * np.array([a.freq_left, a.freq_right]) * dt,
+            2.0 * math.pi)
+        thrust = self._thrust * (1.0 + p.ripple_amplitude * np.cos(2.0 * self._wave_phase))
+        return body_forces(thrust[0], thrust[1], a.deflection, p)

@@ -1,0 +1,206 @@
+"""The global visual tracking system of Sec. VI, simulated.
+
+The paper measures the pose of RobCutt-II with an overhead camera system and derives the body
+velocities by differentiating the tracked positions, which makes them noisy (its Fig. 11).  The
+simulator reproduces that pipeline rather than handing out perfect velocities:
+
+1. **Latency**: the measurement delivered at control time t shows the true state at
+   t - latency, linearly interpolated in the stored history of integration sub-step states
+   (clamped to the oldest stored state at start-up).  ``Measurement.stamp`` is t, the time the
+   sample is *delivered*, as a driver without hardware time-stamps would stamp it; the age of
+   the pose is ``Measurement.latency``.
+2. **Noise**: white Gaussian noise sigma_xy on x and y, sigma_z on z, sigma_psi on psi; psi is
+   reported in [0, 2 pi).  Optional outliers (large xy jumps) are off by default.
+3. **Dropouts**: each sample is lost with probability ``dropout_probability`` (``measure``
+   returns None); optional bursts of lost samples are off by default.
+4. **Velocities**: plain backward difference of the noisy earth-frame positions and the
+   unwrapped noisy heading over the real time since the previous delivered sample (so a dropout
+   widens the gap), optionally low-passed by a first-order filter of time constant
+   ``velocity_filter_time_constant`` (0 disables it), then rotated into the body frame with
+   the measured heading: u = x' cos psi + y' sin psi, v = -x' sin psi + y' cos psi, w = z',
+   r = psi'.  Unfiltered, the std of u is about sqrt(2) sigma_xy / h.
+"""
+from __future__ import annotations
+
+import bisect
+import dataclasses
+import math
+
+import numpy as np
+
+from robcutt_common.spec import param, validate
+
+_DEG = math.pi / 180.0
+_TWO_PI = 2.0 * math.pi
+
+
+@dataclasses.dataclass(frozen=True)
+class TrackingParams:
+    """Noise, latency and dropouts of the tracking system (notes: simulator-parameters.md)."""
+
+    sigma_xy: float = param(0.007, 'position noise std in x and y (notes: 5-10 mm)', 'm',
+                            min=0.0)
+    sigma_z: float = param(0.003, 'depth noise std (notes: 2-5 mm)', 'm', min=0.0)
+    sigma_psi: float = param(1.5 * _DEG, 'heading noise std (notes: 1-2 deg)', 'rad', min=0.0)
+    latency: float = param(0.075, 'age of the pose when delivered (notes: 50-100 ms)', 's',
+                           min=0.0)
+    dropout_probability: float = param(0.01, 'probability that a sample is lost (notes: ~1%)',
+                                       '', min=0.0, max=1.0)
+    burst_probability: float = param(0.0, 'probability per sample that a burst of lost '
+                                     'samples starts (0 = off)', '', min=0.0, max=1.0)
+    burst_duration: float = param(0.5, 'duration of a dropout burst', 's', min=0.0)
+    outlier_probability: float = param(0.0, 'probability that a sample is an xy outlier '
+                                       '(0 = off)', '', min=0.0, max=1.0)
+    outlier_sigma: float = param(0.05, 'std of the extra xy error of an outlier', 'm', min=0.0)
+    velocity_filter_time_constant: float = param(
+        0.3, 'first-order low-pass on the differenced velocities; 0 = plain backward '
+        'difference as in the paper', 's', min=0.0)
+    max_velocity_gap: float = param(1.0, 'a longer gap between delivered samples restarts '
+                                    'the differentiation (velocity_valid false)', 's',
+                                    min=0.0, min_exclusive=True)
+    history_length: float = param(2.0, 'length of true-state history kept for the latency',
+                                  's', min=0.0, min_exclusive=True)
+
+    def __post_init__(self):
+        validate(self)
+        if self.history_length <= self.latency:
+            raise ValueError(f'TrackingParams: history_length = {self.history_length} s must '
+                             f'exceed latency = {self.latency} s')
+
+
+@dataclasses.dataclass(frozen=True)
+class Measurement:
+    """One tracking sample: earth-frame pose and body velocities from differencing."""
+
+    stamp: float          # delivery time t [s]
+    x: float              # [m], earth frame
+    y: float              # [m]
+    z: float              # depth [m], positive down
+    psi: float            # heading [rad] in [0, 2 pi), from +x toward +y
+    u: float              # surge [m/s], body frame, from differences
+    v: float              # sway [m/s]
+    w: float              # heave [m/s], positive down
+    r: float              # yaw rate [rad/s]
+    position_valid: bool  # pose fields hold a sample
+    velocity_valid: bool  # velocity fields hold a difference (false on the first sample)
+    latency: float        # age of the pose at delivery [s]
+
+
+def wrap_to_pi(angle: float) -> float:
+    """Angle in [-pi, pi)."""
+    return (angle + math.pi) % _TWO_PI - math.pi
+
+
+class TrackingSystem:
+    """Simulated tracking: feed it ``record(t, state)``, ask it ``measure(t)``.
+
+    ``state`` is ``[x, y, z, psi, u, v, w, r]`` with psi continuous (unwrapped).
+    ``rng`` is a ``numpy.random.Generator`` owned by this object.
+    """
+
+    def __init__(self, params: TrackingParams, rng: np.random.Generator):
+        self.params = params
+        self._rng = rng
+        self._times: list[float] = []
+        self._poses: list[np.ndarray] = []
+        self.reset()
+
+    def reset(self) -> None:
+        self._times.clear()
+        self._poses.clear()
+        self._prev = None            # (stamp, x, y, z, psi_unwrapped) of last delivered sample
+        self._rate = None            # filtered earth-frame rates (x', y', z', psi')
+        self._burst_until = -math.inf
+        self._last_t = None
+        self._last_result = None
+        self.dropouts = 0
+        self.samples = 0
+
+    def record(self, t: float, state) -> None:
+        """Store the true state at time t (t non-decreasing)."""
+        if self._times and t < self._times[-1]:
+            raise ValueError(f'TrackingSystem.record: t = {t} s is before {self._times[-1]} s')
+        self._times.append(float(t))
+        self._poses.append(np.asarray(state, dtype=float)[:4].copy())
+        cut = bisect.bisect_left(self._times, t - self.params.history_length)
+        if cut > 1:
+            del self._times[:cut - 1]
+            del self._poses[:cut - 1]
+
+    def true_pose_at(self, t: float) -> np.ndarray:
+        """True (x, y, z, psi) at time t, interpolated in the history (clamped at its ends)."""
+        if not self._times:
+            raise ValueError('TrackingSystem: no state recorded yet')
+        times = self._times
+        if t <= times[0]:
+            return self._poses[0].copy()
+        if t >= times[-1]:
+            return self._poses[-1].copy()
+        i = bisect.bisect_right(times, t)
+        t0, t1 = times[i - 1], times[i]
+        a = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
+        return (1.0 - a) * self._poses[i - 1] + a * self._poses[i]
+
+    def measure(self, t: float) -> Measurement | None:
+        """The sample delivered at control time t, or None on a dropout.
+
+        Asking twice for the same t returns the same result without new random draws.
+        """
+        if self._last_t is not None and t == self._last_t:
+            return self._last_result
+        if self._last_t is not None and t < self._last_t:
+            raise ValueError(f'TrackingSystem.measure: t = {t} s is before {self._last_t} s')
+        p, rng = self.params, self._rng
+        self.samples += 1
+        # Draw every random number each sample so the stream does not depend on outcomes.
+        u_drop, u_burst, u_out = rng.uniform(size=3)
+        noise = rng.standard_normal(4)
+        outlier = rng.standard_normal(2)
+        if u_burst < p.burst_probability and t >= self._burst_until:
+            self._burst_until = t + p.burst_duration
+        dropped = u_drop < p.dropout_probability or t < self._burst_until
+        result = None
+        if dropped:
+            self.dropouts += 1
+        else:
+            result = self._sample(t, noise, outlier if u_out < p.outlier_probability else None)
+        self._last_t, self._last_result = t, result
+        return result
+
+    def _sample(self, t, noise, outlier) -> Measurement:
+        p = self.params
+        true = self.true_pose_at(t - p.latency)
+        x = true[0] + p.sigma_xy * noise[0]
+        y = true[1] + p.sigma_xy * noise[1]
+        z = true[2] + p.sigma_z * noise[2]
+        psi_meas = true[3] + p.sigma_psi * noise[3]
+        if outlier is not None:
+            x += p.outlier_sigma * outlier[0]
+            y += p.outlier_sigma * outlier[1]
+        psi_wrapped = psi_meas % _TWO_PI
+        if psi_wrapped >= _TWO_PI:   # rounding of a tiny negative angle
+            psi_wrapped = 0.0
+        velocity_valid = False
+        rate = np.zeros(4)
+        if self._prev is not None and 0.0 < t - self._prev[0] <= p.max_velocity_gap:
+            t0, x0, y0, z0, psi0 = self._prev
+            gap = t - t0
+            raw = np.array([(x - x0) / gap, (y - y0) / gap, (z - z0) / gap,
+                            wrap_to_pi(psi_wrapped - psi0) / gap])
+            tc = p.velocity_filter_time_constant
+            if tc > 0.0 and self._rate is not None:
+                rate = self._rate + (1.0 - math.exp(-gap / tc)) * (raw - self._rate)
+            else:
+                rate = raw
+            self._rate = rate
+            velocity_valid = True
+        else:
+            self._rate = None
+        self._prev = (t, x, y, z, psi_wrapped)
+        c, s = math.cos(psi_wrapped), math.sin(psi_wrapped)
+        u = rate[0] * c + rate[1] * s
+        v = -rate[0] * s + rate[1] * c
+        return Measurement(stamp=float(t), x=float(x), y=float(y), z=float(z),
+                           psi=float(psi_wrapped), u=float(u), v=float(v), w=float(rate[2]),
+                           r=float(rate[3]), position_valid=True,
+                           velocity_valid=velocity_valid, latency=p.latency)

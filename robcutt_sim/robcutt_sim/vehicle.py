@@ -1,0 +1,139 @@
+"""The simulated RobCutt-II: fins, disturbances, eq. (1) dynamics and the tracking system.
+
+One call of :meth:`SimulatedVehicle.step` advances one control period h (Sec. VI: 0.05 s),
+holding the fin command, in this order:
+
+1. the fin driver applies the limits and the thrust lag and gives tau = (X, 0, Z, N); the slip
+   uses the surge speed through the water at the start of the period (current of the previous
+   period, which varies over tens of seconds);
+2. the disturbances give tau_d and the current, held over the period;
+3. ``substeps`` fixed RK4 steps of eq. (1) (:mod:`robcutt_sim.dynamics`); every sub-step state
+   is recorded for the tracking latency.
+
+Randomness: ``np.random.SeedSequence(seed).spawn(2)`` gives independent streams to the
+disturbances and the tracking system, so the same seed gives the same run bit for bit.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+
+import numpy as np
+import yaml
+
+from robcutt_common.fin import FinSetpoint
+from robcutt_common.spec import algorithm_parameters, from_mapping, param, ros_parameters, validate
+
+from robcutt_sim.disturbances import DisturbanceParams, Disturbances
+from robcutt_sim.dynamics import PlantParams, body_current, rk4_step
+from robcutt_sim.fins import FinDriver, FinParams
+from robcutt_sim.tracking import Measurement, TrackingParams, TrackingSystem
+
+_TWO_PI = 2.0 * math.pi
+
+
+@dataclasses.dataclass(frozen=True)
+class VehicleParams:
+    """Everything the simulated vehicle needs; ``config/vehicle.yaml`` holds the defaults."""
+
+    plant: PlantParams = dataclasses.field(default=PlantParams())
+    fins: FinParams = dataclasses.field(default=FinParams())
+    disturbances: DisturbanceParams = dataclasses.field(default=DisturbanceParams())
+    tracking: TrackingParams = dataclasses.field(default=TrackingParams())
+    period: float = param(0.05, 'control period h (Sec. VI)', 's', min=0.0, min_exclusive=True)
+    substeps: int = param(10, 'fixed RK4 sub-steps per period', '', min=1)
+    initial_pose: tuple = param((0.498, 0.592, 0.348, 6.172),
+                                'initial (x, y, z, psi) (Sec. VI, experiment 1)',
+                                'm, m, m, rad')
+    initial_velocity: tuple = param((0.0, 0.0, 0.0, 0.0), 'initial body velocity (u, v, w, r)',
+                                    'm/s, m/s, m/s, rad/s')
+    command_timeout: float = param(0.25, 'a fin command older than this (5 periods) is '
+                                   'replaced by the safe command (robcutt_sim.watchdog)', 's',
+                                   min=0.0, min_exclusive=True)
+
+    def __post_init__(self):
+        validate(self)
+
+    @classmethod
+    def from_file(cls, path: str | os.PathLike, node_name: str = '/**') -> 'VehicleParams':
+        """Read a ROS 2 parameter file (``node_name: ros__parameters: ...``)."""
+        with open(path, encoding='utf-8') as stream:
+            document = yaml.safe_load(stream)
+        if not isinstance(document, dict):
+            raise ValueError(f'{path}: not a ROS 2 parameter file')
+        return from_mapping(cls, algorithm_parameters(ros_parameters(document, node_name)))
+
+
+class SimulatedVehicle:
+    """RobCutt-II in the simulated pool, advanced one control period at a time."""
+
+    def __init__(self, params: VehicleParams, seed: int, initial_pose=None,
+                 initial_velocity=None):
+        self.params = params
+        dist_seq, track_seq = np.random.SeedSequence(seed).spawn(2)
+        self._fins = FinDriver(params.fins)
+        self._disturbances = Disturbances(params.disturbances, np.random.default_rng(dist_seq))
+        self._tracking = TrackingSystem(params.tracking, np.random.default_rng(track_seq))
+        pose = params.initial_pose if initial_pose is None else initial_pose
+        vel = params.initial_velocity if initial_velocity is None else initial_velocity
+        state = np.concatenate([np.asarray(pose, dtype=float), np.asarray(vel, dtype=float)])
+        if state.shape != (8,) or not np.all(np.isfinite(state)):
+            raise ValueError(f'SimulatedVehicle: initial pose/velocity must be 4 finite '
+                             f'values each, got {pose!r}, {vel!r}')
+        self._state = state
+        self._time = 0.0
+        self._steps = 0
+        self._current = self._disturbances.current_xy
+        self.last_tau = np.zeros(3)
+        self.last_disturbance = np.zeros(4)
+        self._tracking.record(self._time, self._state)
+
+    @property
+    def time(self) -> float:
+        """Simulation time [s] (an integer number of periods)."""
+        return self._time
+
+    @property
+    def true_state(self) -> np.ndarray:
+        """[x, y, z, psi, u, v, w, r] with psi wrapped into [0, 2 pi)."""
+        s = self._state.copy()
+        s[3] = s[3] % _TWO_PI
+        return s
+
+    @property
+    def last_current(self) -> np.ndarray:
+        """Earth-frame current (V_x, V_y) [m/s] held over the last period."""
+        return self._current.copy()
+
+    @property
+    def fin_state(self) -> FinSetpoint:
+        """Fin parameters actually applied (after limits)."""
+        return self._fins.applied
+
+    @property
+    def nonfinite_commands(self) -> int:
+        """How many non-finite fin commands were replaced by the safe command."""
+        return self._fins.nonfinite_count
+
+    def measure(self) -> Measurement | None:
+        """The tracking sample delivered now, or None on a dropout."""
+        return self._tracking.measure(self._time)
+
+    def step(self, setpoint: FinSetpoint) -> None:
+        """Advance one period h holding ``setpoint``."""
+        p = self.params
+        h = p.period
+        u_water = self._state[4] - body_current(self._state[3], self._current)[0]
+        x_f, z_f, n_f = self._fins.step(setpoint, u_water, h)
+        tau = np.array([x_f, 0.0, z_f, n_f])
+        tau_d, current = self._disturbances.step(self._time, h)
+        self._current = np.asarray(current, dtype=float)
+        dt = h / p.substeps
+        for k in range(1, p.substeps + 1):
+            self._state = rk4_step(self._state, tau, tau_d, p.plant, dt, self._current)
+            self._tracking.record((self._steps + k / p.substeps) * h, self._state)
+        self._steps += 1
+        self._time = self._steps * h
+        self.last_tau = np.array([x_f, z_f, n_f])
+        self.last_disturbance = np.asarray(tau_d, dtype=float)
