@@ -35,6 +35,9 @@ class LosParams:
     goal_tolerance: float = param(0.1, 'distance gamma_g under which the target is reached',
                                   'm', min=0.0, min_exclusive=True)
     surge_speed: float = param(0.08, 'desired surge speed u_d', 'm/s', min=0.0)
+    reach_samples: int = param(5, 'consecutive poses closer than gamma_g before the target '
+                               'counts as reached (one noisy pose must not end the run)',
+                               min=1)
 
     def __post_init__(self):
         validate(self)
@@ -53,7 +56,8 @@ class GuidanceOutput:
     fallback: bool             # no intersection: eqs. (8)-(9) were used
     path_error: float          # 3-step path-following error of Sec. VI [m]
     distance_to_target: float  # 3-D distance to the helix end point [m]
-    reached: bool              # distance_to_target < gamma_g on the last half turn (latched)
+    reached: bool              # distance_to_target < gamma_g for reach_samples poses on the
+                               # last half turn (latched)
     progress: float            # alpha_total / total angle, clamped to [0, 1] [-]
 
 
@@ -98,6 +102,7 @@ class LosGuidance:
         self._progress.reset()
         self._psi_d = None
         self._reached = False
+        self._inside = 0          # consecutive poses within gamma_g
 
     def _circle_point(self, alpha: float) -> tuple:
         phi = self._phi_s + self._sign * alpha
@@ -142,7 +147,11 @@ class LosGuidance:
         # Line 11.  Also require the last half turn: when a turn climbs less than gamma_g
         # (2*pi*|slope| < gamma_g), the previous turn passes within gamma_g of the target.
         if dist < self.params.goal_tolerance and alpha_total > self._total - math.pi:
-            self._reached = True
+            self._inside += 1
+            if self._inside >= self.params.reach_samples:
+                self._reached = True
+        else:
+            self._inside = 0
         err, _ = path_following_error(self.helix, (x, y, z), alpha_total)
         return GuidanceOutput(
             psi_d=self._psi_d, z_d=z_d,

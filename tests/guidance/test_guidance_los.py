@@ -102,7 +102,8 @@ def test_z_d_follows_the_right_turn(hand, turns):
 
 
 def test_end_lookahead_is_the_helix_end_and_reached_latches():
-    h, g = make(LEFT_HANDED, 1)
+    h, _ = make(LEFT_HANDED, 1)
+    g = LosGuidance(h, LosParams(lookahead=GAMMA, reach_samples=1))
     out = drive_along(g, h, h.total_angle - 0.05)
     assert out.alpha_for == h.total_angle
     np.testing.assert_allclose(out.lookahead, h.end_point)
@@ -216,3 +217,15 @@ def test_earlier_turn_near_the_target_is_not_reached():
     out = drive_along(g, h, h.total_angle - 2 * math.pi)
     assert out.distance_to_target < 0.1
     assert not out.reached and out.surge_speed == 0.08
+
+
+def test_reached_needs_reach_samples_consecutive_poses():
+    h, g = make(LEFT_HANDED, 1)          # default: 5 poses within gamma_g
+    near = h.point(h.total_angle - 0.02)  # 0.022 m from the end, inside gamma_g
+    far = h.point(h.total_angle - 0.5)
+    drive_along(g, h, h.total_angle - 0.5)
+    outs = [g.update(*near) for _ in range(4)]
+    assert not any(o.reached for o in outs)
+    assert not g.update(*far).reached      # leaving gamma_g restarts the count
+    outs = [g.update(*near) for _ in range(5)]
+    assert [o.reached for o in outs] == [False] * 4 + [True]
