@@ -22,3 +22,13 @@ source "$_robcutt_root/install/setup.bash"
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 unset _robcutt_root
+
+# `ros2 run` for a machine without ros2cli: resolves <prefix>/lib/<pkg>/<exe> through
+# the ament index, as `ros2 run` does.  Usage: robcutt_run robcutt_bringup simulate --help
+robcutt_run() {
+    local pkg="$1" exe="$2"
+    shift 2 || { echo "usage: robcutt_run PACKAGE EXECUTABLE [ARGS...]" >&2; return 2; }
+    local prefix
+    prefix="$(python -c 'import sys; from ament_index_python.packages import get_package_prefix as g; print(g(sys.argv[1]))' "$pkg")" || return 1
+    "$prefix/lib/$pkg/$exe" "$@"
+}

@@ -1,0 +1,202 @@
+"""The whole control scheme of Fig. 2, closed in-process around the simulated vehicle.
+
+No ROS: the pure modules are called in the order the node graph calls them, at the
+same control period (0.05 s), on the same parameters (those of the scenario):
+
+    vehicle.measure()                      -> pose + differentiated velocities
+    PathGeneratorParams.generate()         -> helix (once, Algorithm 1)
+    LosGuidance.update()                   -> psi_d, z_d, u_d (Algorithm 2)
+    SurgeADRC / HeadingADRC / DepthADRC    -> tau_u, tau_r, tau_w (eqs. 15, 20)
+    FinAllocator.allocate()                -> fin wave parameters (Sec. III-B)
+    vehicle.step()                         -> one period of eq. 1 with the fin driver
+
+A dropped tracking sample publishes nothing in the graph, so nothing downstream
+updates: the fins hold the last command, here as there, until the fin driver's
+watchdog (robcutt_sim.watchdog) finds it stale. A run is deterministic for a seed.
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from typing import Callable
+
+import numpy as np
+
+from robcutt_bringup.metrics import summarize
+from robcutt_bringup.scenario import Scenario
+from robcutt_common.fin import FinSetpoint
+from robcutt_common.spec import from_mapping
+from robcutt_control.adrc.controllers import AdrcParams, DepthADRC, HeadingADRC, SurgeADRC
+from robcutt_control.allocation.allocator import AllocationParams, FinAllocator
+from robcutt_guidance.helix import HelixResult, PathGeneratorParams
+from robcutt_guidance.los import GuidanceOutput, LosGuidance, LosParams
+from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
+from robcutt_sim.watchdog import select_command
+
+# Columns of RunResult.log, one row per control step (before the vehicle steps).
+LOG_COLUMNS = (
+    't', 'x', 'y', 'z', 'psi', 'u', 'v', 'w', 'r',            # true state
+    'x_meas', 'y_meas', 'z_meas', 'psi_meas',                  # tracking (NaN: dropped)
+    'u_meas', 'v_meas', 'w_meas', 'r_meas',
+    'psi_d', 'z_d', 'u_d', 'guidance_error',                   # guidance
+    'tau_u', 'tau_r', 'tau_w',                                 # applied efforts
+    'fin_left_hz', 'fin_right_hz', 'amplitude', 'phase', 'deflection',  # fin command
+)
+COL = {name: i for i, name in enumerate(LOG_COLUMNS)}
+
+
+@dataclasses.dataclass
+class ControlStack:
+    """The pure modules of the graph's nodes, one instance each."""
+
+    guidance: LosGuidance
+    surge: SurgeADRC
+    heading: HeadingADRC
+    depth: DepthADRC
+    allocator: FinAllocator
+
+    @classmethod
+    def from_scenario(cls, scenario: Scenario, helix) -> 'ControlStack':
+        p = scenario.algorithm_parameters
+        return cls(
+            guidance=LosGuidance(helix, from_mapping(LosParams, p('guidance'))),
+            surge=SurgeADRC(from_mapping(AdrcParams, p('surge_controller'))),
+            heading=HeadingADRC(from_mapping(AdrcParams, p('heading_controller'))),
+            depth=DepthADRC(from_mapping(AdrcParams, p('depth_controller'))),
+            allocator=FinAllocator(from_mapping(AllocationParams, p('fin_allocation'))),
+        )
+
+    def update(self, meas) -> tuple:
+        """One control step from one tracking sample, in the graph's order."""
+        g = self.guidance.update(meas.x, meas.y, meas.z)
+        tau_u = self.surge.update(g.surge_speed, meas.u)
+        tau_r = self.heading.update(g.psi_d, meas.psi)
+        tau_w = self.depth.update(g.z_d, meas.z)
+        return g, (tau_u, tau_r, tau_w), self.allocator.allocate(tau_u, tau_r, tau_w)
+
+
+@dataclasses.dataclass
+class RunResult:
+    scenario: Scenario
+    seed: int
+    helix_result: HelixResult
+    log: np.ndarray            # (steps, len(LOG_COLUMNS))
+    reached: bool
+    wall_time_s: float
+    metrics: dict
+
+    @property
+    def sim_time_s(self) -> float:
+        return float(self.log[-1, COL['t']]) if len(self.log) else 0.0
+
+    def column(self, name: str) -> np.ndarray:
+        return self.log[:, COL[name]]
+
+    def summary(self) -> dict:
+        """The JSON summary shared by ``simulate --json`` and ``bringup --json``."""
+        return summary_object(self.scenario.name, self.seed, self.helix_result,
+                              self.metrics, self.sim_time_s, self.wall_time_s)
+
+
+def helix_summary(result: HelixResult) -> dict:
+    h = result.helix
+    return {
+        'axis': list(h.axis), 'radius': h.radius, 'start': list(h.start),
+        'alpha': h.alpha, 'total_angle': h.total_angle, 'slope': h.slope,
+        'turns': h.turns, 'handedness': h.handedness, 'height': h.height,
+        'end': list(result.end_point), 'target_on_circle': result.target_on_circle,
+    }
+
+
+def summary_object(name: str, seed: int, helix_result: HelixResult, metrics: dict,
+                   sim_time_s: float, wall_time_s: float) -> dict:
+    out = {'scenario': name, 'seed': seed, 'helix': helix_summary(helix_result)}
+    out.update(metrics)
+    out['sim_time_s'] = sim_time_s
+    out['wall_time_s'] = wall_time_s
+    return out
+
+
+def check_parameters(scenario: Scenario) -> None:
+    """Build every node's parameter set once; raise ValueError naming a bad value."""
+    p = scenario.algorithm_parameters
+    for node, cls in (('path_generator', PathGeneratorParams), ('guidance', LosParams),
+                      ('surge_controller', AdrcParams), ('heading_controller', AdrcParams),
+                      ('depth_controller', AdrcParams), ('fin_allocation', AllocationParams),
+                      ('vehicle', VehicleParams)):
+        try:
+            from_mapping(cls, p(node))
+        except ValueError as exc:
+            raise ValueError(f'{node}: {exc}') from None
+
+
+def make_vehicle(scenario: Scenario, seed: int) -> SimulatedVehicle:
+    params = from_mapping(VehicleParams, scenario.algorithm_parameters('vehicle'))
+    return SimulatedVehicle(params, seed)
+
+
+def make_helix(scenario: Scenario, first_measurement) -> HelixResult:
+    params = from_mapping(PathGeneratorParams, scenario.algorithm_parameters('path_generator'))
+    first = None
+    if first_measurement is not None:
+        first = (first_measurement.x, first_measurement.y, first_measurement.z)
+    return params.generate(first)
+
+
+def run(scenario: Scenario, seed: int | None = None,
+        progress: Callable[[float, GuidanceOutput], None] | None = None) -> RunResult:
+    """Run ``scenario`` to the target or its time limit; deterministic for ``seed``."""
+    seed = scenario.seed if seed is None else seed
+    wall0 = time.perf_counter()
+    vehicle = make_vehicle(scenario, seed)
+    period = vehicle.params.period
+    max_steps = int(round(scenario.time_limit / period))
+    meas = vehicle.measure()
+    helix_result = make_helix(scenario, meas)
+    stack = ControlStack.from_scenario(scenario, helix_result.helix)
+    log = np.full((max_steps + 1, len(LOG_COLUMNS)), np.nan)
+    safe = FinSetpoint.safe(*_neutral_wave(stack))
+    cmd, cmd_stamp = None, None       # newest fin command and the pose stamp it came from
+    efforts = (0.0, 0.0, 0.0)
+    g = None
+    reached = False
+    for k in range(max_steps + 1):
+        if k:
+            meas = vehicle.measure()
+        row = log[k]
+        row[COL['t']] = vehicle.time
+        row[COL['x']:COL['r'] + 1] = vehicle.true_state
+        if meas is not None:
+            row[COL['x_meas']:COL['r_meas'] + 1] = (meas.x, meas.y, meas.z, meas.psi,
+                                                    meas.u, meas.v, meas.w, meas.r)
+            g, efforts, cmd = stack.update(meas)
+            cmd_stamp = meas.stamp
+            reached = g.reached
+        applied, _ = select_command(cmd, cmd_stamp, vehicle.time,
+                                    vehicle.params.command_timeout, safe)
+        if g is not None:
+            row[COL['psi_d']:COL['guidance_error'] + 1] = (g.psi_d, g.z_d, g.surge_speed,
+                                                           g.path_error)
+        row[COL['tau_u']:COL['tau_w'] + 1] = efforts
+        row[COL['fin_left_hz']:COL['deflection'] + 1] = applied.as_tuple()
+        if progress is not None and g is not None:
+            progress(vehicle.time, g)
+        if reached or k == max_steps:
+            log = log[:k + 1]
+            break
+        vehicle.step(applied)
+    return RunResult(scenario, seed, helix_result, log, reached, time.perf_counter() - wall0,
+                     log_metrics(helix_result.helix, log, reached, scenario))
+
+
+def log_metrics(helix, log: np.ndarray, reached: bool, scenario: Scenario) -> dict:
+    """The metrics of a per-step table (in-process or from the graph)."""
+    return summarize(helix, log[:, COL['t']], log[:, COL['x']:COL['z'] + 1],
+                     log[:, COL['tau_u']:COL['tau_w'] + 1],
+                     log[:, COL['fin_left_hz']:COL['deflection'] + 1], reached,
+                     scenario.metrics.landing_threshold, scenario.metrics.landing_dwell)
+
+
+def _neutral_wave(stack: ControlStack) -> tuple:
+    neutral = stack.allocator.params.neutral()
+    return neutral.amplitude, neutral.phase

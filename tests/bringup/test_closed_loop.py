@@ -1,0 +1,107 @@
+"""The paper's two pool experiments, closed in-process with noise and disturbances.
+
+Bounds: the paper's pool figures (Sec. VI) are 0.10 m (N = 1) and 0.16 m (N = 2) of
+maximum path-following error after landing; the vehicle must also end within gamma_g
+of the target. Several seeds, because one lucky seed proves little.
+"""
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+from robcutt_bringup import closed_loop
+from robcutt_bringup.scenario import load_scenario
+from robcutt_bringup.trajectory import HEADER, read_csv
+
+CASES = [
+    pytest.param('paper_n1', 0.10, seed, id=f'paper_n1-seed{seed}') for seed in (1, 2, 3)
+] + [
+    pytest.param('paper_n2', 0.16, seed, id=f'paper_n2-seed{seed}') for seed in (2, 4)
+]
+
+
+@pytest.fixture(scope='module')
+def runs():
+    cache = {}
+
+    def get(name, seed):
+        if (name, seed) not in cache:
+            cache[name, seed] = closed_loop.run(load_scenario(name), seed)
+        return cache[name, seed]
+    return get
+
+
+@pytest.mark.parametrize('name, bound, seed', CASES)
+def test_lands_follows_within_the_paper_bound_and_reaches_the_target(runs, name, bound, seed):
+    r = runs(name, seed)
+    m = r.metrics
+    gamma_g = load_scenario(name).parameters['guidance']['goal_tolerance']
+    assert m['landed'], f'never landed: initial error {m["initial_error_m"]:.3f} m'
+    assert m['reached']
+    assert m['final_distance_m'] <= gamma_g
+    assert m['max_error_after_landing_m'] <= bound
+    assert m['rms_error_after_landing_m'] <= 0.5 * bound
+    assert m['landing_time_s'] < 120.0
+
+
+def test_the_helix_is_the_paper_s(runs):
+    h = runs('paper_n2', 2).helix_result.helix
+    np.testing.assert_allclose(h.axis, (2.3, 2.0))
+    np.testing.assert_allclose(h.total_angle, 13.613, atol=1e-3)     # eq. 22
+    np.testing.assert_allclose(h.slope, 0.034, atol=5e-4)
+    assert runs('paper_n1', 1).helix_result.helix.turns == 1
+
+
+def test_a_run_is_deterministic_for_a_seed(runs):
+    a = runs('paper_n1', 1)
+    b = closed_loop.run(load_scenario('paper_n1'), 1)
+    np.testing.assert_array_equal(a.log, b.log)
+    c = closed_loop.run(load_scenario('paper_n1', time_limit=20.0), 7)
+    assert not np.allclose(a.log[:len(c.log), 1:4], c.log[:, 1:4])
+
+
+def test_disturbances_and_noise_are_in_the_loop(runs):
+    """The bound above is met with the noise on: the measured pose differs from truth."""
+    r = runs('paper_n1', 1)
+    dx = r.column('x_meas') - r.column('x')
+    dropped = np.isnan(dx)
+    assert 0.001 < dropped.mean() < 0.05          # ~1% dropouts
+    assert 0.004 < np.nanstd(dx) < 0.02           # ~7 mm noise plus latency
+
+
+def test_simulate_cli_json_and_trajectory(tmp_path):
+    csv = tmp_path / 'traj.csv'
+    out = subprocess.run(['simulate', '--scenario', 'paper_n1', '--time-limit', '20',
+                          '--json', '--trajectory', str(csv)],
+                         capture_output=True, text=True, timeout=120, check=True,
+                         executable=_simulate())
+    summary = json.loads(out.stdout)
+    for key in ('scenario', 'seed', 'helix', 'landed', 'landing_time_s',
+                'max_error_after_landing_m', 'rms_error_after_landing_m',
+                'final_distance_m', 'reached', 'sim_time_s', 'wall_time_s'):
+        assert key in summary
+    assert summary['scenario'] == 'paper_n1' and summary['seed'] == 1
+    assert summary['sim_time_s'] == pytest.approx(20.0)
+    for key in ('axis', 'radius', 'start', 'alpha', 'total_angle', 'slope', 'handedness'):
+        assert key in summary['helix']
+    cols = read_csv(str(csv))
+    assert tuple(cols) == HEADER
+    assert len(cols['t']) == 401
+    np.testing.assert_allclose(np.diff(cols['t']), 0.05, atol=1e-9)
+    assert cols['x'][0] == pytest.approx(0.498) and cols['psi'][0] == pytest.approx(6.172)
+    seen = ~np.isnan(cols['x_meas'])
+    assert seen.sum() > 350
+    assert np.max(np.abs(cols['x_meas'][seen] - cols['x'][seen])) < 0.05
+
+
+def test_simulate_rejects_a_bad_override():
+    out = subprocess.run(['simulate', '--set', 'guidance.lookahead=-1'], capture_output=True,
+                         text=True, timeout=60, executable=_simulate())
+    assert out.returncode != 0
+    assert 'lookahead' in out.stderr
+
+
+def _simulate() -> str:
+    from robcutt_bringup.processes import executable_path
+    return executable_path('robcutt_bringup', 'simulate')
