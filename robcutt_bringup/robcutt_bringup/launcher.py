@@ -1,0 +1,261 @@
+"""``ros2 run robcutt_bringup bringup``: run a scenario through the node graph.
+
+    bringup --scenario paper_n1 [--clock realtime|lockstep] [--record PATH] [--seed N]
+            [--set NODE.PARAM=VALUE ...] [--json] [--trajectory PATH]
+
+Starts every node as its own process (as ``ros2 run`` would) with the scenario's
+parameters, on a private ROS domain with localhost discovery; supervises them; ends
+the run when the target is reached or the time limit passes; stops the nodes in order
+(vehicle first, the recorder last, so the bag is finalised); prints a summary (the
+same object as ``simulate --json``). If a node exits on its own, every other node is
+stopped and the launcher exits non-zero, naming the node and its exit code.
+
+Exit codes: 0 target reached, 3 time limit without reaching it, 1 a node failed,
+2 bad arguments, 130/143 interrupted by SIGINT/SIGTERM.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import sys
+import tempfile
+import time
+
+import rclpy
+import yaml
+from rclpy.executors import SingleThreadedExecutor
+
+from robcutt_bringup.closed_loop import COL, check_parameters, log_metrics, summary_object
+from robcutt_bringup.graph_monitor import GraphMonitor
+from robcutt_bringup.processes import NodeProcess, stop_all
+from robcutt_bringup.scenario import load_scenario
+from robcutt_bringup.simulate import format_summary
+from robcutt_bringup.trajectory import trajectory_columns, write_csv
+from robcutt_common.fin import FinSetpoint
+from robcutt_common.isolation import isolate_environment
+from robcutt_guidance.helix import HelixResult
+
+# (node name, package, executable), in start order; the vehicle, the beat, comes last.
+NODES = (
+    ('path_generator', 'robcutt_guidance', 'path_generator'),
+    ('guidance', 'robcutt_guidance', 'guidance'),
+    ('surge_controller', 'robcutt_control', 'surge_controller'),
+    ('heading_controller', 'robcutt_control', 'heading_controller'),
+    ('depth_controller', 'robcutt_control', 'depth_controller'),
+    ('fin_allocation', 'robcutt_control', 'fin_allocation'),
+    ('vehicle', 'robcutt_sim', 'vehicle'),
+)
+STOP_TIMEOUT = 1.5        # [s] per shutdown group before SIGKILL
+PROGRESS_PERIOD = 10.0    # [s] of wall time between progress lines
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog='bringup', description=__doc__.splitlines()[0])
+    parser.add_argument('--scenario', default='paper_n1', help='scenario name or YAML path')
+    parser.add_argument('--clock', choices=('realtime', 'lockstep'), default='lockstep',
+                        help='lockstep: sim time, deterministic, as fast as the graph allows')
+    parser.add_argument('--record', metavar='PATH', help='record an MCAP bag folder here')
+    parser.add_argument('--seed', type=int, default=None)
+    parser.add_argument('--set', dest='overrides', action='append', default=[],
+                        metavar='NODE.PARAM=VALUE', help='override one parameter (repeatable)')
+    parser.add_argument('--time-limit', type=float, default=None, metavar='S',
+                        help='simulated-time limit [s] (default: the scenario\'s)')
+    parser.add_argument('--json', action='store_true', help='print the summary as JSON')
+    parser.add_argument('--trajectory', metavar='PATH', help='write the per-step CSV here')
+    parser.add_argument('--namespace', default='robcutt', help='namespace of the nodes')
+    parser.add_argument('--run-dir', help='folder for parameter files and node logs')
+    parser.add_argument('--domain-id', type=int, default=None,
+                        help='ROS domain (default: claim a free one)')
+    parser.add_argument('--quiet', action='store_true', help='no progress lines')
+    return parser
+
+
+class Interrupted(Exception):
+    def __init__(self, signum: int):
+        self.signum = signum
+
+
+def _raise_interrupt(signum, frame):
+    raise Interrupted(signum)
+
+
+def write_params(run_dir: str, scenario, node: str, extra: dict) -> str:
+    params = dict(scenario.parameters[node])
+    for key, value in extra.items():
+        params[key] = value
+    path = os.path.join(run_dir, f'{node}.params.yaml')
+    with open(path, 'w') as f:
+        yaml.safe_dump({'/**': {'ros__parameters': params}}, f, sort_keys=False)
+    return path
+
+
+def make_processes(args, scenario, seed: int, run_dir: str) -> tuple:
+    lockstep = args.clock == 'lockstep'
+    nodes = []
+    for name, package, exe in NODES:
+        extra = {'use_sim_time': lockstep and name != 'vehicle'}
+        if name == 'vehicle':
+            settings = dict(scenario.parameters['vehicle'].get('node', {}))
+            settings.update({'seed': seed, 'clock_mode': args.clock})
+            extra['node'] = settings
+        params = write_params(run_dir, scenario, name, extra)
+        ros_args = ['-r', f'__ns:=/{args.namespace}', '-r', f'__node:={name}',
+                    '--params-file', params]
+        nodes.append(NodeProcess(name, package, exe, ros_args,
+                                 os.path.join(run_dir, f'{name}.log')))
+    recorder = None
+    if args.record:
+        ros_args = ['-r', f'__ns:=/{args.namespace}', '-p', f'output:={args.record}',
+                    '-p', f'use_sim_time:={str(lockstep).lower()}']
+        recorder = NodeProcess('recorder', 'robcutt_bringup', 'recorder', ros_args,
+                               os.path.join(run_dir, 'recorder.log'))
+    return nodes, recorder
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        scenario = load_scenario(args.scenario, args.overrides, time_limit=args.time_limit)
+        check_parameters(scenario)
+    except ValueError as exc:
+        print(f'bringup: {exc}', file=sys.stderr)
+        return 2
+    seed = scenario.seed if args.seed is None else args.seed
+    env = isolate_environment(dict(os.environ), domain_id=args.domain_id)
+    os.environ.update(env)
+    run_dir = args.run_dir or tempfile.mkdtemp(prefix=f'robcutt-{scenario.name}-')
+    os.makedirs(run_dir, exist_ok=True)
+    if args.record and os.path.exists(args.record):
+        print(f'bringup: --record {args.record} exists; choose a new bag folder',
+              file=sys.stderr)
+        return 2
+    nodes, recorder = make_processes(args, scenario, seed, run_dir)
+    say = (lambda text: None) if args.quiet else (lambda text: print(text, file=sys.stderr,
+                                                                     flush=True))
+    say(f'bringup: {scenario.name}, seed {seed}, {args.clock}, ROS_DOMAIN_ID '
+        f'{env["ROS_DOMAIN_ID"]}, logs in {run_dir}')
+
+    old_handlers = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT,
+                                                                    signal.SIGTERM)}
+    rclpy.init(args=['--ros-args', '-r', f'__ns:=/{args.namespace}'])
+    monitor = GraphMonitor()
+    executor = SingleThreadedExecutor()
+    executor.add_node(monitor)
+    started = []
+    outcome, failed = 'time limit', None
+    wall0 = time.perf_counter()
+    try:
+        for p in ([recorder] if recorder else []) + nodes[:-1]:
+            p.start(env)
+            started.append(p)
+            _write_pids(run_dir, started)
+        _wait_for_path(executor, monitor, started)
+        nodes[-1].start(env)
+        started.append(nodes[-1])
+        _write_pids(run_dir, started)
+        last_progress = time.monotonic()
+        while True:
+            executor.spin_once(timeout_sec=0.05)
+            for p in started:
+                code = p.poll()
+                if code is not None and not p.stopping:
+                    failed = (p.name, code)
+                    break
+            if failed:
+                outcome = 'node failed'
+                break
+            if monitor.reached_stamp is not None:
+                outcome = 'target reached'
+                break
+            if monitor.sim_time() >= scenario.time_limit:
+                break
+            if time.monotonic() - last_progress >= PROGRESS_PERIOD:
+                last_progress = time.monotonic()
+                sp = monitor.latest_setpoint
+                if sp is not None:
+                    say(f'  t = {monitor.sim_time():6.1f} s  helix {100 * sp.progress:5.1f}% '
+                        f'done  error {sp.path_error:.3f} m  distance to target '
+                        f'{sp.distance_to_target:.3f} m')
+    except Interrupted as exc:
+        outcome = 'interrupted'
+        interrupted = exc.signum
+    else:
+        interrupted = None
+    finally:
+        for s, h in old_handlers.items():
+            signal.signal(s, h)
+        # Stop order: the beat first, then the control chain, the recorder last.
+        vehicle = [p for p in started if p.name == 'vehicle']
+        chain = [p for p in started if p.name not in ('vehicle', 'recorder')]
+        rec = [p for p in started if p.name == 'recorder']
+        codes = stop_all([vehicle, chain, rec], STOP_TIMEOUT)
+    # Drain what is still queued from the stopped graph.
+    for _ in range(20):
+        executor.spin_once(timeout_sec=0.01)
+    wall = time.perf_counter() - wall0
+
+    if failed:
+        name, code = failed
+        print(f'bringup: node {name} exited with code {code}; stopped the others '
+              f'({", ".join(f"{k}: {v}" for k, v in codes.items() if k != name)})',
+              file=sys.stderr)
+        tail = next(p for p in started if p.name == name).log_tail()
+        if tail:
+            print(f'bringup: last lines of {name}:\n{tail}', file=sys.stderr)
+    summary, log = _summary(monitor, scenario, seed, wall, args, outcome)
+    if summary is not None:
+        print(json.dumps(summary, indent=2) if args.json else format_summary(summary))
+        if args.trajectory:
+            write_csv(args.trajectory, trajectory_columns(log))
+    monitor.destroy_node()
+    rclpy.try_shutdown()
+    if failed:
+        return 1
+    if interrupted is not None:
+        return 128 + interrupted
+    return 0 if outcome == 'target reached' else 3
+
+
+def _write_pids(run_dir: str, started: list) -> None:
+    """``<run-dir>/pids.json``: node name -> process id, for operators and tests."""
+    with open(os.path.join(run_dir, 'pids.json'), 'w') as f:
+        json.dump({p.name: p.process.pid for p in started}, f)
+
+
+def _wait_for_path(executor, monitor, started, timeout: float = 30.0) -> None:
+    """Start the vehicle only once the path generator published the helix."""
+    deadline = time.monotonic() + timeout
+    while monitor.helix_msg is None and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+        for p in started:
+            if p.poll() is not None:
+                return    # the supervision loop reports it
+    if monitor.helix_msg is None:
+        print('bringup: no helical path within 30 s; starting the vehicle anyway '
+              '(use_first_pose, or see the path_generator log)', file=sys.stderr)
+
+
+def _summary(monitor, scenario, seed, wall, args, outcome):
+    helix = monitor.helix
+    if helix is None or not monitor.truth:
+        print(f'bringup: no data to summarise ({outcome})', file=sys.stderr)
+        return None, None
+    vehicle = scenario.algorithm_parameters('vehicle')
+    fins = vehicle.get('fins', {})
+    safe = FinSetpoint.safe(fins.get('amplitude_min', 0.0), fins.get('phase_initial', 0.0))
+    log = monitor.log(vehicle.get('command_timeout', 0.25), safe, monitor.reached_stamp)
+    metrics = log_metrics(helix, log, monitor.reached_stamp is not None, scenario)
+    msg = monitor.helix_msg
+    result = HelixResult(helix=helix, target_on_circle=msg.target_on_circle,
+                         end_point=(msg.end.x, msg.end.y, msg.end.z), message='')
+    summary = summary_object(scenario.name, seed, result, metrics,
+                             float(log[-1, COL['t']]), wall)
+    summary['clock'] = args.clock
+    summary['outcome'] = outcome
+    return summary, log
+
+
+if __name__ == '__main__':
+    sys.exit(main())

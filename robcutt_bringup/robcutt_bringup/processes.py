@@ -1,0 +1,82 @@
+"""Node processes of one run: start each from its ``ros2 run`` location, supervise, stop.
+
+Each node runs as its own OS process, started exactly as ``ros2 run <pkg> <exe>``
+would: the executable ``<prefix>/lib/<pkg>/<exe>`` of the package's ament prefix.
+Children get their own process group, so a Ctrl-C in the terminal reaches only the
+launcher, which then stops them in order.
+"""
+from __future__ import annotations
+
+import dataclasses
+import os
+import signal
+import subprocess
+import time
+
+from ament_index_python.packages import get_package_prefix
+
+
+def executable_path(package: str, executable: str) -> str:
+    """Where ``ros2 run package executable`` finds the program."""
+    path = os.path.join(get_package_prefix(package), 'lib', package, executable)
+    if not os.access(path, os.X_OK):
+        raise FileNotFoundError(f'{package} {executable}: no executable at {path}')
+    return path
+
+
+@dataclasses.dataclass
+class NodeProcess:
+    name: str
+    package: str
+    executable: str
+    ros_args: list
+    log_path: str
+    process: subprocess.Popen | None = None
+    stopping: bool = False
+
+    def start(self, env: dict) -> None:
+        cmd = [executable_path(self.package, self.executable), '--ros-args', *self.ros_args]
+        log = open(self.log_path, 'w')
+        self.process = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT,
+                                        stdin=subprocess.DEVNULL, start_new_session=True)
+        log.close()
+
+    def poll(self):
+        return None if self.process is None else self.process.poll()
+
+    def signal(self, sig) -> None:
+        if self.process is not None and self.process.poll() is None:
+            self.stopping = True
+            try:
+                os.killpg(self.process.pid, sig)
+            except ProcessLookupError:
+                pass
+
+    def log_tail(self, lines: int = 5) -> str:
+        try:
+            with open(self.log_path) as f:
+                return ''.join(f.readlines()[-lines:])
+        except OSError:
+            return ''
+
+
+def stop_all(groups: list, timeout: float) -> dict:
+    """Stop the groups of processes in order (SIGINT, then SIGKILL after ``timeout``).
+
+    Returns name -> exit code. Each group gets ``timeout`` seconds.
+    """
+    codes = {}
+    for group in groups:
+        for p in group:
+            p.signal(signal.SIGINT)
+        deadline = time.monotonic() + timeout
+        for p in group:
+            if p.process is None:
+                continue
+            try:
+                p.process.wait(max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                p.signal(signal.SIGKILL)
+                p.process.wait()
+            codes[p.name] = p.process.returncode
+    return codes

@@ -1,0 +1,168 @@
+"""One ADRC channel as a node: the adapter shared by the three controller executables.
+
+Inputs: ``guidance/setpoint`` (robcutt_msgs/GuidanceSetpoint) and ``odometry``
+(nav_msgs/Odometry), joined by the stamp of the pose both came from. For every joined
+stamp the node runs one update of its pure controller and publishes
+
+* the effort, a ``geometry_msgs/WrenchStamped`` with only its channel's component set
+  (surge: force.x [N], heading: torque.z [N m], depth: force.z [N]);
+* the controller's internal state, ``robcutt_msgs/ControllerState``.
+
+Freshness: an input older than ``node.stale_timeout`` (node clock) gives no effort but
+a ControllerState with ``safe`` set; when fresh input returns, the ESO and TD restart
+from the current measurement, so the effort does not jump. Non-finite inputs are
+dropped with a throttled warning.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Callable
+
+import rclpy
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from robcutt_common import qos, topics
+from robcutt_common.conversions import quaternion_to_yaw, stamp_to_ns
+from robcutt_common.ros_params import ParameterBinding, log_summary
+from robcutt_common.spec import param, validate
+from robcutt_common.stamp_join import StampJoin
+from robcutt_control.adrc.controllers import (DEPTH_DEFAULTS, HEADING_DEFAULTS, SURGE_DEFAULTS,
+                                              AdrcParams, DepthADRC, HeadingADRC, SurgeADRC)
+from robcutt_msgs.msg import ControllerState, GuidanceSetpoint
+
+
+@dataclasses.dataclass(frozen=True)
+class ControllerNodeSettings:
+    stale_timeout: float = param(0.25, 'inputs older than this (5 periods) give the safe '
+                                 'output', 's', min=0.0, min_exclusive=True)
+
+    def __post_init__(self):
+        validate(self)
+
+
+@dataclasses.dataclass(frozen=True)
+class Channel:
+    """What distinguishes the surge, heading and depth nodes."""
+
+    node_name: str
+    controller: type
+    defaults: AdrcParams            # the channel's row of Table I
+    msg_channel: int
+    effort_topic: str
+    state_topic: str
+    reference: Callable[[GuidanceSetpoint], float]
+    measurement: Callable[[Odometry], float]
+    fill_effort: Callable[[WrenchStamped, float], None]
+
+
+def _set_force_x(w, v): w.wrench.force.x = v            # noqa: E704
+def _set_torque_z(w, v): w.wrench.torque.z = v          # noqa: E704
+def _set_force_z(w, v): w.wrench.force.z = v            # noqa: E704
+
+
+def _yaw(odom: Odometry) -> float:
+    q = odom.pose.pose.orientation
+    return quaternion_to_yaw(q.x, q.y, q.z, q.w)
+
+
+SURGE = Channel('surge_controller', SurgeADRC, SURGE_DEFAULTS, ControllerState.SURGE,
+                topics.SURGE_EFFORT, topics.SURGE_STATE, lambda s: s.surge_speed,
+                lambda o: o.twist.twist.linear.x, _set_force_x)
+HEADING = Channel('heading_controller', HeadingADRC, HEADING_DEFAULTS,
+                  ControllerState.HEADING, topics.HEADING_EFFORT, topics.HEADING_STATE,
+                  lambda s: s.heading, _yaw, _set_torque_z)
+DEPTH = Channel('depth_controller', DepthADRC, DEPTH_DEFAULTS, ControllerState.DEPTH,
+                topics.DEPTH_EFFORT, topics.DEPTH_STATE, lambda s: s.depth,
+                lambda o: o.pose.pose.position.z, _set_force_z)
+
+
+class ControllerNode(Node):
+    def __init__(self, channel: Channel):
+        super().__init__(channel.node_name)
+        self.channel = channel
+        self.params = ParameterBinding(self, AdrcParams, on_change=self._on_params,
+                                       defaults=channel.defaults).value
+        self.settings = ParameterBinding(self, ControllerNodeSettings, prefix='node.').value
+        log_summary(self, f'{channel.node_name} parameters', self.params)
+        self.controller = channel.controller(self.params)
+        self.join = StampJoin(('setpoint', 'odometry'), self._compute, self._repeat)
+        self.stale = False
+        self.last_outputs = None
+        self.pub_effort = self.create_publisher(WrenchStamped, channel.effort_topic, qos.CONTROL)
+        self.pub_state = self.create_publisher(ControllerState, channel.state_topic, qos.CONTROL)
+        self.create_subscription(GuidanceSetpoint, topics.SETPOINT,
+                                 lambda m: self._input('setpoint', m), qos.CONTROL)
+        self.create_subscription(Odometry, topics.ODOMETRY,
+                                 lambda m: self._input('odometry', m), qos.CONTROL)
+
+    def _on_params(self, value) -> None:
+        # A new controller starts from the next input.
+        self.params = value
+        self.controller = self.channel.controller(self.params)
+
+    def _input(self, name: str, msg) -> None:
+        self.join.add(name, stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec), msg)
+
+    def _repeat(self, stamp: int) -> None:
+        if self.last_outputs is not None:
+            for pub, msg in zip((self.pub_effort, self.pub_state), self.last_outputs):
+                pub.publish(msg)
+
+    def _compute(self, stamp: int, inputs: dict) -> None:
+        setpoint, odom = inputs['setpoint'], inputs['odometry']
+        reference = self.channel.reference(setpoint)
+        measurement = self.channel.measurement(odom)
+        if not (math.isfinite(reference) and math.isfinite(measurement)):
+            self.get_logger().warning('non-finite input dropped', throttle_duration_sec=1.0)
+            return
+        age = self.get_clock().now().nanoseconds - stamp
+        state = ControllerState()
+        state.header = odom.header
+        state.channel = self.channel.msg_channel
+        state.reference, state.measurement = reference, measurement
+        if age > self.settings.stale_timeout * 1e9:
+            self.stale = True
+            state.safe = True
+            self.pub_state.publish(state)
+            self.get_logger().warning(f'input {age * 1e-9:.3f} s old: safe output',
+                                      throttle_duration_sec=1.0)
+            return
+        if self.stale:   # fresh input after stale input: restart from the measurement
+            self.controller.reset(measurement)
+            self.stale = False
+        effort = self.controller.update(reference, measurement)
+        s = self.controller.state
+        state.td_position, state.td_rate = s.td_position, s.td_rate
+        state.zeta1, state.zeta2, state.zeta3 = s.zeta1, s.zeta2, s.zeta3
+        state.raw_effort, state.applied_effort = s.raw_effort, s.applied_effort
+        state.saturated = s.raw_effort != s.applied_effort
+        wrench = WrenchStamped()
+        wrench.header.stamp = odom.header.stamp
+        wrench.header.frame_id = topics.BODY_FRAME
+        self.channel.fill_effort(wrench, effort)
+        self.last_outputs = (wrench, state)
+        self.pub_effort.publish(wrench)
+        self.pub_state.publish(state)
+
+
+def run(channel: Channel, args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = ControllerNode(channel)
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as exc:
+        rclpy.logging.get_logger(channel.node_name).fatal(f'invalid parameters: {exc}')
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code

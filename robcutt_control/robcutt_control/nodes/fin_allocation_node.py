@@ -1,0 +1,140 @@
+"""``ros2 run robcutt_control fin_allocation``: the fuzzy control allocation as a node.
+
+Joins the three efforts (``surge/effort``, ``heading/effort``, ``depth/effort``) by the
+stamp of the pose they came from, allocates them to the fin wave parameters
+(Sec. III-B) and publishes ``fin_command`` (robcutt_msgs/FinCommand) with that stamp,
+plus the combined demand ``wrench`` (geometry_msgs/WrenchStamped).
+
+Safety: a non-finite value never reaches ``fin_command``. Efforts older than
+``node.stale_timeout`` give the safe command (zero frequency, neutral deflection,
+``MODE_SAFE``), and so does a watchdog when no fresh efforts arrived for that long.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import rclpy
+from geometry_msgs.msg import WrenchStamped
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from robcutt_common import qos, topics
+from robcutt_common.conversions import ns_to_stamp, stamp_to_ns
+from robcutt_common.fin import FinSetpoint
+from robcutt_common.ros_params import ParameterBinding, log_summary
+from robcutt_common.spec import param, validate
+from robcutt_common.stamp_join import StampJoin
+from robcutt_control.allocation.allocator import AllocationParams, FinAllocator
+from robcutt_msgs.msg import FinCommand
+
+
+@dataclasses.dataclass(frozen=True)
+class AllocationNodeSettings:
+    stale_timeout: float = param(0.25, 'efforts older than this (5 periods) give the safe '
+                                 'fin command', 's', min=0.0, min_exclusive=True)
+
+    def __post_init__(self):
+        validate(self)
+
+
+def fin_command_message(setpoint: FinSetpoint, stamp_ns: int, mode: int) -> FinCommand:
+    msg = FinCommand()
+    msg.header.stamp.sec, msg.header.stamp.nanosec = ns_to_stamp(stamp_ns)
+    msg.header.frame_id = topics.BODY_FRAME
+    (msg.freq_left, msg.freq_right, msg.amplitude, msg.phase,
+     msg.deflection) = setpoint.as_tuple()
+    msg.mode = mode
+    return msg
+
+
+class FinAllocationNode(Node):
+    def __init__(self):
+        super().__init__('fin_allocation')
+        self.params = ParameterBinding(self, AllocationParams, on_change=self._on_params).value
+        self.settings = ParameterBinding(self, AllocationNodeSettings, prefix='node.').value
+        log_summary(self, 'fin allocation parameters', self.params)
+        self.allocator = FinAllocator(self.params)
+        self.join = StampJoin(('surge', 'heading', 'depth'), self._compute, self._repeat)
+        self.last_command: FinCommand | None = None
+        self.pub_cmd = self.create_publisher(FinCommand, topics.FIN_COMMAND, qos.CONTROL)
+        self.pub_wrench = self.create_publisher(WrenchStamped, topics.WRENCH, qos.CONTROL)
+        for name, topic in (('surge', topics.SURGE_EFFORT), ('heading', topics.HEADING_EFFORT),
+                            ('depth', topics.DEPTH_EFFORT)):
+            self.create_subscription(WrenchStamped, topic,
+                                     lambda m, n=name: self._input(n, m), qos.CONTROL)
+        self.create_timer(self.settings.stale_timeout / 2.0, self._watchdog)
+
+    def _on_params(self, params: AllocationParams) -> None:
+        self.params, self.allocator = params, FinAllocator(params)
+
+    def _input(self, name: str, msg: WrenchStamped) -> None:
+        self.join.add(name, stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec), msg)
+
+    def _repeat(self, stamp: int) -> None:
+        if self.last_command is not None:
+            self.pub_cmd.publish(self.last_command)
+
+    def safe_setpoint(self) -> FinSetpoint:
+        return self.params.neutral()
+
+    def _compute(self, stamp: int, inputs: dict) -> None:
+        tau_u = inputs['surge'].wrench.force.x
+        tau_r = inputs['heading'].wrench.torque.z
+        tau_w = inputs['depth'].wrench.force.z
+        if not all(math.isfinite(v) for v in (tau_u, tau_r, tau_w)):
+            self.get_logger().warning('non-finite effort dropped', throttle_duration_sec=1.0)
+            return
+        age = self.get_clock().now().nanoseconds - stamp
+        if age > self.settings.stale_timeout * 1e9:
+            self.get_logger().warning(f'efforts {age * 1e-9:.3f} s old: safe fin command',
+                                      throttle_duration_sec=1.0)
+            self._publish(fin_command_message(self.safe_setpoint(), stamp, FinCommand.MODE_SAFE))
+            return
+        setpoint = self.allocator.allocate(tau_u, tau_r, tau_w)
+        mode = FinCommand.MODE_TRACKING
+        if not setpoint.is_finite():   # the allocator never returns NaN; belt and braces
+            setpoint, mode = self.safe_setpoint(), FinCommand.MODE_SAFE
+        wrench = WrenchStamped()
+        wrench.header = inputs['surge'].header
+        wrench.wrench.force.x, wrench.wrench.torque.z, wrench.wrench.force.z = tau_u, tau_r, tau_w
+        self.pub_wrench.publish(wrench)
+        self._publish(fin_command_message(setpoint, stamp, mode))
+
+    def _publish(self, msg: FinCommand) -> None:
+        self.last_command = msg
+        self.pub_cmd.publish(msg)
+
+    def _watchdog(self) -> None:
+        """No fresh efforts for stale_timeout: command the safe fins once."""
+        if self.last_command is None or self.last_command.mode == FinCommand.MODE_SAFE:
+            return
+        now = self.get_clock().now().nanoseconds
+        stamp = stamp_to_ns(self.last_command.header.stamp.sec,
+                            self.last_command.header.stamp.nanosec)
+        if now - stamp > self.settings.stale_timeout * 1e9:
+            self.get_logger().warning('no fresh efforts: safe fin command')
+            self._publish(fin_command_message(self.safe_setpoint(), now, FinCommand.MODE_SAFE))
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = FinAllocationNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as exc:
+        rclpy.logging.get_logger('fin_allocation').fatal(f'invalid parameters: {exc}')
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

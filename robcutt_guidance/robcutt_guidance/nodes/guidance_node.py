@@ -1,0 +1,119 @@
+"""``ros2 run robcutt_guidance guidance``: Algorithm 2 (LOS guidance) as a node.
+
+For every pose on ``pose`` it publishes one ``robcutt_msgs/GuidanceSetpoint`` on
+``guidance/setpoint``, stamped with the pose's stamp. The helix comes from
+``helical_path`` (transient local); a new helix restarts the guidance. A pose with a
+non-finite value is dropped; an out-of-order stamp is ignored; a repeat of the last
+stamp re-sends the last setpoint.
+"""
+from __future__ import annotations
+
+import math
+
+import rclpy
+from geometry_msgs.msg import PoseStamped
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from robcutt_common import qos, topics
+from robcutt_common.conversions import stamp_to_ns
+from robcutt_common.ros_params import ParameterBinding, log_summary
+from robcutt_guidance.los import GuidanceOutput, LosGuidance, LosParams
+from robcutt_guidance.nodes.helix_msg import helix_from_msg
+from robcutt_msgs.msg import GuidanceSetpoint, HelicalPath
+
+
+class GuidanceNode(Node):
+    def __init__(self):
+        super().__init__('guidance')
+        self.params = ParameterBinding(self, LosParams, on_change=self._on_params).value
+        log_summary(self, 'guidance parameters', self.params)
+        self.guidance: LosGuidance | None = None
+        self.helix = None
+        self.last_stamp: int | None = None
+        self.last_setpoint: GuidanceSetpoint | None = None
+        self.pub = self.create_publisher(GuidanceSetpoint, topics.SETPOINT, qos.CONTROL)
+        self.create_subscription(HelicalPath, topics.HELICAL_PATH, self._on_path, qos.LATCHED)
+        self.create_subscription(PoseStamped, topics.POSE, self._on_pose, qos.CONTROL)
+
+    def _on_params(self, params: LosParams) -> None:
+        self.params = params
+        if self.helix is not None:
+            self._start(self.helix)
+
+    def _on_path(self, msg: HelicalPath) -> None:
+        try:
+            helix = helix_from_msg(msg)
+        except ValueError as exc:
+            self.get_logger().error(f'helical path rejected: {exc}')
+            return
+        self._start(helix)
+
+    def _start(self, helix) -> None:
+        try:
+            guidance = LosGuidance(helix, self.params)
+        except ValueError as exc:
+            self.get_logger().error(f'guidance cannot follow this helix: {exc}')
+            return
+        self.helix, self.guidance = helix, guidance
+        self.get_logger().info(f'following helix: total angle {helix.total_angle:.4f} rad, '
+                               f'end {tuple(round(v, 4) for v in helix.end_point)}')
+
+    def _on_pose(self, msg: PoseStamped) -> None:
+        stamp = stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec)
+        p = msg.pose.position
+        if not all(math.isfinite(v) for v in (p.x, p.y, p.z)):
+            self.get_logger().warning('non-finite pose dropped', throttle_duration_sec=1.0)
+            return
+        if self.guidance is None:
+            self.get_logger().warning('no helical path yet: pose ignored',
+                                      throttle_duration_sec=2.0)
+            return
+        if self.last_stamp is not None and stamp <= self.last_stamp:
+            if stamp == self.last_stamp and self.last_setpoint is not None:
+                self.pub.publish(self.last_setpoint)
+            return
+        out = self.guidance.update(p.x, p.y, p.z)
+        self.last_stamp = stamp
+        self.last_setpoint = setpoint_message(out, msg.header)
+        self.pub.publish(self.last_setpoint)
+
+
+def setpoint_message(out: GuidanceOutput, header) -> GuidanceSetpoint:
+    msg = GuidanceSetpoint()
+    msg.header = header
+    msg.heading = out.psi_d
+    msg.depth = out.z_d
+    msg.surge_speed = out.surge_speed
+    msg.lookahead.x, msg.lookahead.y, msg.lookahead.z = (float(v) for v in out.lookahead)
+    msg.alpha_total = out.alpha_total
+    msg.alpha_for = out.alpha_for
+    msg.fallback = bool(out.fallback)
+    msg.path_error = out.path_error
+    msg.distance_to_target = out.distance_to_target
+    msg.progress = out.progress
+    msg.target_reached = bool(out.reached)
+    return msg
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = GuidanceNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as exc:
+        rclpy.logging.get_logger('guidance').fatal(f'invalid parameters: {exc}')
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,67 @@
+"""``robcutt_guidance.helix.Helix`` <-> ``robcutt_msgs/HelicalPath`` and ``nav_msgs/Path``."""
+from __future__ import annotations
+
+import math
+
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
+
+from robcutt_common import topics
+from robcutt_common.conversions import yaw_to_quaternion
+from robcutt_guidance.helix import LEFT_HANDED, RIGHT_HANDED, Helix, HelixResult
+from robcutt_msgs.msg import HelicalPath
+
+_HANDEDNESS_TO_MSG = {LEFT_HANDED: HelicalPath.LEFT_HANDED, RIGHT_HANDED: HelicalPath.RIGHT_HANDED}
+_HANDEDNESS_FROM_MSG = {v: k for k, v in _HANDEDNESS_TO_MSG.items()}
+
+
+def helix_to_msg(result: HelixResult, header) -> HelicalPath:
+    h = result.helix
+    msg = HelicalPath()
+    msg.header = header
+    msg.axis.x, msg.axis.y = h.axis
+    msg.radius = h.radius
+    msg.start.x, msg.start.y, msg.start.z = h.start
+    msg.alpha = h.alpha
+    msg.turns = h.turns
+    msg.handedness = _HANDEDNESS_TO_MSG[h.handedness]
+    msg.height = h.height
+    msg.total_angle = h.total_angle
+    msg.end.x, msg.end.y, msg.end.z = result.end_point
+    msg.target_on_circle = result.target_on_circle
+    return msg
+
+
+def helix_from_msg(msg: HelicalPath) -> Helix:
+    """The helix of a message; raises ValueError for an inconsistent message."""
+    if msg.handedness not in _HANDEDNESS_FROM_MSG:
+        raise ValueError(f'HelicalPath.handedness = {msg.handedness}: unknown')
+    dx, dy = msg.start.x - msg.axis.x, msg.start.y - msg.axis.y
+    norm = math.hypot(dx, dy)
+    if not norm > 0.0:
+        raise ValueError('HelicalPath.start lies on the axis')
+    return Helix(axis=(msg.axis.x, msg.axis.y), radius=msg.radius,
+                 start=(msg.start.x, msg.start.y, msg.start.z), q0=(dx / norm, dy / norm),
+                 alpha=msg.alpha, turns=int(msg.turns),
+                 handedness=_HANDEDNESS_FROM_MSG[msg.handedness], height=msg.height)
+
+
+def helix_to_path(helix: Helix, header, max_spacing: float) -> Path:
+    """The sampled helix for RViz / Foxglove, oriented along its tangent."""
+    path = Path()
+    path.header = header
+    points = helix.sample(max_spacing=max_spacing)
+    n = len(points)
+    s = [helix.total_angle * i / max(n - 1, 1) for i in range(n)]
+    tangents = helix.tangent(s)
+    for (x, y, z), t in zip(points, tangents):
+        pose = PoseStamped()
+        pose.header = header
+        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (float(x), float(y),
+                                                                            float(z))
+        q = pose.pose.orientation
+        q.x, q.y, q.z, q.w = yaw_to_quaternion(math.atan2(t[1], t[0]))
+        path.poses.append(pose)
+    if not header.frame_id:
+        path.header.frame_id = topics.EARTH_FRAME
+    return path

@@ -1,0 +1,248 @@
+"""``ros2 run robcutt_sim vehicle``: the simulated RobCutt-II and its tracking system.
+
+A thin adapter over ``robcutt_sim.vehicle.SimulatedVehicle``. It publishes what the
+real pool's global visual tracking system gives (``pose``, and ``odometry`` with the
+velocities differentiated from the noisy positions), the ground truth on a separate
+topic, and consumes ``fin_command``. A real vehicle replaces this node alone.
+
+Clock modes (parameter ``node.clock_mode``):
+
+* ``realtime``: a wall-clock timer steps the plant every period; stamps are wall time.
+* ``lockstep``: the node publishes ``/clock`` (sim time k*h) and steps only when the
+  ``FinCommand`` stamped with the current pose's stamp arrived, or after
+  ``node.lockstep_timeout`` of wall time (logged). The first pose is re-sent until the
+  graph answers, so start-up order does not matter.
+
+In both modes the fin driver's watchdog (``robcutt_sim.watchdog``) replaces a command
+older than ``command_timeout`` with the safe command.
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import rclpy
+from geometry_msgs.msg import PoseStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+from robcutt_common import qos, topics
+from robcutt_common.conversions import ns_to_stamp, seconds_to_ns, stamp_to_ns, yaw_to_quaternion
+from robcutt_common.fin import FinSetpoint
+from robcutt_common.ros_params import ParameterBinding, log_summary
+from robcutt_common.spec import param, validate
+from robcutt_msgs.msg import FinCommand
+from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
+from robcutt_sim.watchdog import select_command
+
+REALTIME, LOCKSTEP = 'realtime', 'lockstep'
+
+
+@dataclasses.dataclass(frozen=True)
+class VehicleNodeSettings:
+    """Adapter settings of the vehicle node (parameters ``node.*``)."""
+
+    seed: int = param(1, 'seed of the disturbance and tracking-noise streams', min=0)
+    clock_mode: str = param(REALTIME, 'realtime: wall-clock 20 Hz; lockstep: publish /clock '
+                            'and step when the fin command arrives', choices=(REALTIME, LOCKSTEP))
+    lockstep_timeout: float = param(2.0, 'lockstep: wall time to wait for the fin command of a '
+                                    'step before stepping anyway', 's', min=0.0,
+                                    min_exclusive=True)
+    startup_timeout: float = param(60.0, 'lockstep: wall time to wait for the graph to answer '
+                                   'the first pose', 's', min=0.0, min_exclusive=True)
+    resend_period: float = param(0.2, 'lockstep: wall period of re-sending the first pose',
+                                 's', min=0.0, min_exclusive=True)
+    max_steps: int = param(0, 'stop after this many steps (0: run until shut down)', min=0)
+
+    def __post_init__(self):
+        validate(self)
+
+
+class VehicleNode(Node):
+    def __init__(self):
+        super().__init__('vehicle')
+        self._params = ParameterBinding(self, VehicleParams).value
+        self.settings = ParameterBinding(self, VehicleNodeSettings, prefix='node.').value
+        log_summary(self, 'vehicle parameters', self._params)
+        log_summary(self, 'vehicle node settings', self.settings)
+        self.vehicle = SimulatedVehicle(self._params, self.settings.seed)
+        self._safe = FinSetpoint.safe(self._params.fins.amplitude_min,
+                                      self._params.fins.phase_initial)
+        self._command: FinSetpoint | None = None
+        self._command_stamp_ns: int | None = None
+        self._steps = 0
+        self.lockstep = self.settings.clock_mode == LOCKSTEP
+        self.pub_pose = self.create_publisher(PoseStamped, topics.POSE, qos.CONTROL)
+        self.pub_odom = self.create_publisher(Odometry, topics.ODOMETRY, qos.CONTROL)
+        self.pub_truth = self.create_publisher(Odometry, topics.GROUND_TRUTH, qos.CONTROL)
+        self.pub_wrench = self.create_publisher(WrenchStamped, topics.APPLIED_WRENCH, qos.CONTROL)
+        self.pub_clock = (self.create_publisher(Clock, '/clock', qos.CLOCK)
+                          if self.lockstep else None)
+        self.create_subscription(FinCommand, topics.FIN_COMMAND, self._on_fin_command,
+                                 qos.CONTROL)
+        self._wall_t0 = None
+        if not self.lockstep:
+            self.create_timer(self._params.period, self._realtime_tick)
+
+    # -- inputs ---------------------------------------------------------------------
+    def _on_fin_command(self, msg: FinCommand) -> None:
+        stamp = stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec)
+        if self._command_stamp_ns is not None and stamp <= self._command_stamp_ns:
+            return  # duplicate or out of order
+        setpoint = FinSetpoint(msg.freq_left, msg.freq_right, msg.amplitude, msg.phase,
+                               msg.deflection)
+        if not setpoint.is_finite():
+            self.get_logger().warning('non-finite fin command dropped',
+                                      throttle_duration_sec=1.0)
+            return
+        self._command, self._command_stamp_ns = setpoint, stamp
+
+    # -- one control period ---------------------------------------------------------
+    def stamp_ns(self) -> int:
+        """Stamp of the current step: sim time in lockstep, wall time in real time."""
+        if self.lockstep:
+            return seconds_to_ns(self.vehicle.time)
+        return self._wall_t0 + seconds_to_ns(self.vehicle.time)
+
+    def publish_step(self, resend: bool = False) -> bool:
+        """Publish clock, ground truth and (unless dropped) the tracking sample.
+
+        ``resend`` publishes the current step again without a new measurement.
+        """
+        stamp = self.stamp_ns()
+        if self.pub_clock is not None:
+            clock = Clock()
+            clock.clock.sec, clock.clock.nanosec = ns_to_stamp(stamp)
+            self.pub_clock.publish(clock)
+        self.pub_truth.publish(self._truth_message(stamp))
+        if not resend:
+            self.measurement = self.vehicle.measure()
+        if self.measurement is not None:
+            self.publish_measurement(stamp)
+        return self.measurement is not None
+
+    def publish_measurement(self, stamp: int) -> None:
+        m = self.measurement
+        pose = PoseStamped()
+        pose.header.stamp.sec, pose.header.stamp.nanosec = ns_to_stamp(stamp)
+        pose.header.frame_id = topics.EARTH_FRAME
+        _fill_pose(pose.pose, m.x, m.y, m.z, m.psi)
+        odom = Odometry()
+        odom.header = pose.header
+        odom.child_frame_id = topics.BODY_FRAME
+        odom.pose.pose = pose.pose
+        _fill_twist(odom.twist.twist, m.u, m.v, m.w, m.r)
+        self.pub_odom.publish(odom)
+        self.pub_pose.publish(pose)
+
+    def advance(self) -> None:
+        """Step the plant one period with the watchdog-checked newest command."""
+        now = self.stamp_ns()
+        stamp_s = None if self._command_stamp_ns is None else self._command_stamp_ns * 1e-9
+        setpoint, safe = select_command(self._command, stamp_s, now * 1e-9,
+                                        self._params.command_timeout, self._safe)
+        if safe and self._command is not None:
+            self.get_logger().warning('fin command stale: applying the safe command',
+                                      throttle_duration_sec=1.0)
+        self.vehicle.step(setpoint)
+        self._steps += 1
+        wrench = WrenchStamped()
+        wrench.header.stamp.sec, wrench.header.stamp.nanosec = ns_to_stamp(self.stamp_ns())
+        wrench.header.frame_id = topics.BODY_FRAME
+        x_f, z_f, n_f = self.vehicle.last_tau
+        wrench.wrench.force.x, wrench.wrench.force.z, wrench.wrench.torque.z = x_f, z_f, n_f
+        self.pub_wrench.publish(wrench)
+
+    def finished(self) -> bool:
+        return 0 < self.settings.max_steps <= self._steps
+
+    def _truth_message(self, stamp: int) -> Odometry:
+        x, y, z, psi, u, v, w, r = self.vehicle.true_state
+        odom = Odometry()
+        odom.header.stamp.sec, odom.header.stamp.nanosec = ns_to_stamp(stamp)
+        odom.header.frame_id = topics.EARTH_FRAME
+        odom.child_frame_id = topics.BODY_FRAME
+        _fill_pose(odom.pose.pose, x, y, z, psi)
+        _fill_twist(odom.twist.twist, u, v, w, r)
+        return odom
+
+    # -- real time ------------------------------------------------------------------
+    def _realtime_tick(self) -> None:
+        if self._wall_t0 is None:
+            self._wall_t0 = self.get_clock().now().nanoseconds
+            self.publish_step()
+            return
+        self.advance()
+        self.publish_step()
+
+    # -- lockstep -------------------------------------------------------------------
+    def command_for_current_step(self) -> bool:
+        return self._command_stamp_ns == self.stamp_ns()
+
+
+def _fill_pose(pose, x, y, z, psi) -> None:
+    pose.position.x, pose.position.y, pose.position.z = float(x), float(y), float(z)
+    q = pose.orientation
+    q.x, q.y, q.z, q.w = yaw_to_quaternion(float(psi))
+
+
+def _fill_twist(twist, u, v, w, r) -> None:
+    twist.linear.x, twist.linear.y, twist.linear.z = float(u), float(v), float(w)
+    twist.angular.z = float(r)
+
+
+def run_lockstep(node: VehicleNode, executor) -> None:
+    """Step the plant each time the graph answered the current pose."""
+    log = node.get_logger()
+    first = True
+    while rclpy.ok() and not node.finished():
+        delivered = node.publish_step()
+        if delivered:
+            timeout = node.settings.startup_timeout if first else node.settings.lockstep_timeout
+            deadline = time.monotonic() + timeout
+            resend = time.monotonic() + node.settings.resend_period
+            while rclpy.ok() and not node.command_for_current_step():
+                now = time.monotonic()
+                if now >= deadline:
+                    log.warning(f'lockstep: no fin command for t = {node.vehicle.time:.2f} s '
+                                f'within {timeout:.1f} s; stepping without it')
+                    break
+                if first and now >= resend:
+                    node.publish_step(resend=True)   # re-send until the graph answers
+                    resend = now + node.settings.resend_period
+                executor.spin_once(timeout_sec=0.01)
+            first = False
+        else:
+            executor.spin_once(timeout_sec=0.0)
+        node.advance()
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = VehicleNode()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        if node.lockstep:
+            run_lockstep(node, executor)
+        else:
+            while rclpy.ok() and not node.finished():
+                executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as exc:
+        (node.get_logger() if node else rclpy.logging.get_logger('vehicle')).fatal(str(exc))
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
