@@ -1,0 +1,50 @@
+"""The launcher supervises its nodes: one killed node stops the run, named, within 2 s."""
+import json
+import os
+import signal
+import subprocess
+import time
+
+import pytest
+
+from robcutt_bringup.processes import executable_path
+
+pytestmark = pytest.mark.graph
+
+
+def _wait_for(path, timeout):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if os.path.exists(path):
+            with open(path) as f:
+                pids = json.load(f)
+            if 'vehicle' in pids:
+                return pids
+        time.sleep(0.1)
+    raise AssertionError(f'no {path} with the vehicle within {timeout} s')
+
+
+@pytest.mark.parametrize('victim', ['guidance', 'heading_controller'])
+def test_killing_one_node_stops_the_launcher_non_zero_naming_it(tmp_path, victim):
+    run_dir = tmp_path / 'run'
+    launcher = subprocess.Popen([executable_path('robcutt_bringup', 'bringup'), '--scenario',
+                                 'paper_n1', '--clock', 'realtime', '--quiet',
+                                 '--run-dir', str(run_dir)],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        pids = _wait_for(run_dir / 'pids.json', 60)
+        time.sleep(2.0)                                  # the loop is running
+        assert launcher.poll() is None
+        killed_at = time.monotonic()
+        os.kill(pids[victim], signal.SIGKILL)
+        out, err = launcher.communicate(timeout=10)
+        elapsed = time.monotonic() - killed_at
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    assert launcher.returncode == 1
+    assert f'node {victim} exited with code -9' in err
+    assert elapsed < 2.0          # detected, every other node stopped in order, exited
+    for name, pid in pids.items():                  # every child is gone
+        with pytest.raises(ProcessLookupError):
+            os.kill(pid, 0)
