@@ -1,0 +1,258 @@
+"""The ``recorder`` node: records robcutt topics into a rosbag2 (Jazzy) MCAP bag.
+
+Like ``ros2 bag record`` (which this workspace does not have):
+
+* topics are discovered every ``discovery_period`` s (``get_topic_names_and_types``):
+  by default every topic in the node's namespace (all topics for ``/``) except
+  ``/rosout``, ``/parameter_events`` and hidden topics; or exactly the ``topics`` list;
+* a topic is subscribed once it has a publisher, with a QoS adapted to the publishers'
+  (rosbag2's rule: reliable if every publisher is reliable, transient local if every
+  publisher is, so a latched helical path is still received), keep-last
+  ``queue_depth`` deep so a burst loses nothing;
+* subscriptions are raw: the CDR bytes are written as received. log_time is the
+  receive time on the node clock (``use_sim_time`` works); publish_time is the DDS
+  source timestamp of the sample (rosbag2 Jazzy's send_timestamp), or the receive time
+  when the middleware gives none.
+
+Stopping: SIGINT and SIGTERM stop spinning, take whatever the subscriptions still
+hold (a short drain), then finish the MCAP file and ``metadata.yaml`` and log a
+per-topic summary. A second signal skips the drain. SIGKILL cannot be handled: the
+bag then holds every chunk closed before the kill (chunks are closed at least every
+``flush_period`` s, see :mod:`.bag_writer`) and :func:`.bag_writer.recover` makes it
+readable.
+"""
+from __future__ import annotations
+
+import dataclasses
+import signal
+import sys
+import threading
+import time
+
+import rclpy
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
+
+from robcutt_bringup.recording import msgdef
+from robcutt_bringup.recording.bag_writer import DEFAULT_CHUNK_SIZE, BagWriter, qos_profiles_yaml
+
+EXCLUDED_BY_DEFAULT = ('/rosout', '/parameter_events')
+
+
+@dataclasses.dataclass(frozen=True)
+class RecorderParams:
+    """Parameters of the recorder node, read once at start-up."""
+
+    output: str                 # bag folder; '' -> robcutt_<date>-<time> in the cwd
+    topics: tuple               # topics to record; () -> every topic of the namespace
+    discovery_period: float     # [s] between topic discoveries
+    flush_period: float         # [s] longest time a message waits in an open chunk
+    queue_depth: int            # keep-last depth of each subscription [messages]
+    chunk_size: int             # [bytes] MCAP chunk size
+    include_hidden: bool        # also record hidden topics (a token starting with '_')
+
+
+def adapted_qos(publisher_profiles, depth: int) -> QoSProfile:
+    """A subscription QoS compatible with every offered profile (rosbag2's rule)."""
+    reliable = bool(publisher_profiles) and all(
+        p.reliability == ReliabilityPolicy.RELIABLE for p in publisher_profiles)
+    latched = bool(publisher_profiles) and all(
+        p.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publisher_profiles)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=depth,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+def default_output() -> str:
+    return time.strftime('robcutt_%Y_%m_%d-%H_%M_%S')
+
+
+class Recorder(Node):
+    """Subscribes (raw) to the chosen topics and writes every message into a bag."""
+
+    def __init__(self, node_name: str = 'recorder', **node_kwargs):
+        super().__init__(node_name, **node_kwargs)
+        self.params = self._declare_parameters()
+        self.bag = BagWriter(self.params.output or default_output(),
+                             chunk_size=self.params.chunk_size).open()
+        self._explicit = tuple(self.resolve_topic_name(t) for t in self.params.topics)
+        self._subscriptions_by_topic: dict = {}
+        self._skipped: dict = {}      # topic -> reason, reported once
+        self._closed = False
+        self.get_logger().info(
+            f'recording to {self.bag.path}: '
+            + (f'topics {list(self._explicit)}' if self._explicit
+               else f'every topic under {self.get_namespace()}')
+            + f', discovery every {self.params.discovery_period} s, chunks closed every '
+            f'{self.params.flush_period} s or at {self.params.chunk_size} B, '
+            f'queue depth {self.params.queue_depth}')
+        self.discover()
+        self._discovery_timer = self.create_timer(self.params.discovery_period, self.discover)
+        self._flush_timer = self.create_timer(self.params.flush_period, self.bag.flush)
+
+    def _declare_parameters(self) -> RecorderParams:
+        def desc(text, **kw):
+            return ParameterDescriptor(description=text, read_only=True, **kw)
+
+        def frange(lo, hi):
+            return [FloatingPointRange(from_value=lo, to_value=hi)]
+
+        p = {
+            'output': self.declare_parameter('output', '', desc(
+                'bag folder to create (must not exist); empty: robcutt_<date>-<time>')),
+            'topics': self.declare_parameter('topics', [''], desc(
+                'topics to record (relative names resolve in the namespace); '
+                "[''] or []: every topic of the namespace")),
+            'discovery_period': self.declare_parameter('discovery_period', 1.0, desc(
+                'period of topic discovery [s]', floating_point_range=frange(0.01, 3600.0))),
+            'flush_period': self.declare_parameter('flush_period', 0.5, desc(
+                'longest time a message stays in an open MCAP chunk, i.e. what a SIGKILL '
+                'may lose [s]', floating_point_range=frange(0.01, 3600.0))),
+            'queue_depth': self.declare_parameter('queue_depth', 1000, desc(
+                'keep-last depth of each subscription [messages]',
+                integer_range=[IntegerRange(from_value=1, to_value=1_000_000, step=1)])),
+            'chunk_size': self.declare_parameter('chunk_size', DEFAULT_CHUNK_SIZE, desc(
+                'MCAP chunk size [bytes]',
+                integer_range=[IntegerRange(from_value=1024, to_value=1 << 30, step=1)])),
+            'include_hidden': self.declare_parameter('include_hidden', False, desc(
+                'also record hidden topics (a name token starting with an underscore)')),
+        }
+        v = {k: param.value for k, param in p.items()}
+        return RecorderParams(
+            output=str(v['output']), topics=tuple(t for t in (v['topics'] or ()) if t),
+            discovery_period=float(v['discovery_period']),
+            flush_period=float(v['flush_period']), queue_depth=int(v['queue_depth']),
+            chunk_size=int(v['chunk_size']), include_hidden=bool(v['include_hidden']))
+
+    # --- discovery --------------------------------------------------------------------
+    def wanted(self, topic: str) -> bool:
+        """Whether ``topic`` (a fully qualified name) is to be recorded."""
+        if self._explicit:
+            return topic in self._explicit
+        if topic in EXCLUDED_BY_DEFAULT:
+            return False
+        if not self.params.include_hidden and topic_or_service_is_hidden(topic):
+            return False
+        ns = self.get_namespace()
+        return ns == '/' or topic.startswith(ns.rstrip('/') + '/')
+
+    def discover(self) -> None:
+        """Subscribe to every wanted topic that has a publisher and no subscription yet."""
+        if self._closed:
+            return
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._subscriptions_by_topic or topic in self._skipped:
+                continue
+            if self.wanted(topic):
+                self._subscribe(topic, types)
+
+    def _skip(self, topic: str, reason: str) -> None:
+        self._skipped[topic] = reason
+        self.get_logger().warning(f'not recording {topic}: {reason}')
+
+    def _subscribe(self, topic: str, types: list) -> None:
+        if len(types) != 1:
+            self._skip(topic, f'it has several types {types}')
+            return
+        type_name = types[0]
+        publishers = self.get_publishers_info_by_topic(topic)
+        if not publishers:
+            return   # only subscribers so far: the offered QoS is unknown, retry later
+        profiles = [info.qos_profile for info in publishers]
+        try:
+            msg_class = msgdef.get_message(type_name)
+            self.bag.add_topic(topic, type_name, qos_profiles_yaml(profiles))
+        except (LookupError, ValueError, OSError) as exc:
+            self._skip(topic, str(exc))
+            return
+
+        def on_message(data: bytes, info: dict) -> None:
+            now = self.get_clock().now().nanoseconds
+            self.bag.write(topic, data, now, info.get('source_timestamp') or now)
+
+        qos = adapted_qos(profiles, self.params.queue_depth)
+        self._subscriptions_by_topic[topic] = self.create_subscription(
+            msg_class, topic, on_message, qos, raw=True)
+        self.get_logger().info(
+            f'recording {topic} [{type_name}], {qos.reliability.name.lower()}, '
+            f'{qos.durability.name.lower()}')
+
+    # --- shutdown ---------------------------------------------------------------------
+    @property
+    def counts(self) -> dict:
+        """Messages recorded so far, per topic."""
+        return self.bag.counts
+
+    def drain(self, executor, quiet: float = 0.2, limit: float = 3.0) -> None:
+        """Spin until no message arrived for ``quiet`` s (at most ``limit`` s)."""
+        deadline = time.monotonic() + limit
+        last_count, last_change = self.bag.message_count, time.monotonic()
+        while time.monotonic() < deadline and time.monotonic() - last_change < quiet:
+            executor.spin_once(timeout_sec=0.02)
+            if self.bag.message_count != last_count:
+                last_count, last_change = self.bag.message_count, time.monotonic()
+
+    def close(self) -> None:
+        """Stop recording, finish the bag and log what it holds. Idempotent."""
+        if self._closed:
+            return
+        self._closed = True
+        for timer in (self._discovery_timer, self._flush_timer):
+            self.destroy_timer(timer)
+        for sub in self._subscriptions_by_topic.values():
+            self.destroy_subscription(sub)
+        self.bag.close()
+        counts = self.bag.counts
+        lines = ''.join(f'\n  {topic}: {n}' for topic, n in sorted(counts.items()))
+        self.get_logger().info(
+            f'closed {self.bag.path}: {sum(counts.values())} messages on {len(counts)} '
+            f'topics{lines}')
+
+    def destroy_node(self):
+        self.close()
+        return super().destroy_node()
+
+
+def main(args=None) -> int:
+    # Our own SIGINT/SIGTERM handling: rclpy's would shut the context down before the
+    # subscriptions are drained.
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+
+    def on_signal(signum, frame):
+        if stop.is_set():
+            raise KeyboardInterrupt   # second signal: skip the drain, still finish the bag
+        stop.set()
+
+    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    node = None
+    code = 0
+    try:
+        node = Recorder()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while not stop.is_set() and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+        if rclpy.ok():
+            node.drain(executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (FileExistsError, ValueError) as exc:
+        rclpy.logging.get_logger('recorder').error(str(exc))
+        code = 1
+    finally:
+        if node is not None:
+            node.destroy_node()   # closes the bag
+        rclpy.try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,82 @@
+"""The Recorder node as a class, in this process, on its own rclpy Context."""
+import time
+
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosbags.highlevel import AnyReader
+
+from robcutt_bringup.recording.recorder_node import Recorder, adapted_qos
+from robcutt_common import qos
+from robcutt_msgs.msg import FinCommand, HelicalPath
+
+
+def test_adapted_qos_follows_rosbag2():
+    best_effort = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
+    q = adapted_qos([qos.LATCHED], 100)
+    assert (q.reliability, q.durability, q.depth) == (
+        ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL, 100)
+    q = adapted_qos([qos.LATCHED, qos.CONTROL], 100)
+    assert (q.reliability, q.durability) == (ReliabilityPolicy.RELIABLE,
+                                             DurabilityPolicy.VOLATILE)
+    q = adapted_qos([qos.CONTROL, best_effort], 100)
+    assert q.reliability == ReliabilityPolicy.BEST_EFFORT
+
+
+@pytest.fixture
+def context():
+    ctx = Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.try_shutdown(context=ctx)
+
+
+def spin_until(executor, condition, timeout=15.0):
+    deadline = time.monotonic() + timeout
+    while not condition() and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+    return condition()
+
+
+def test_recorder_class_records_its_namespace(tmp_path, context):
+    ns = f'/rec_class_{time.monotonic_ns()}'
+    bag = tmp_path / 'class_bag'
+    source = rclpy.create_node('source', namespace=ns, context=context)
+    fin_pub = source.create_publisher(FinCommand, 'fin_command', qos.CONTROL)
+    path_pub = source.create_publisher(HelicalPath, 'helical_path', qos.LATCHED)
+    path = HelicalPath()
+    path.radius = 1.1
+    path_pub.publish(path)
+    recorder = Recorder(namespace=ns, context=context, parameter_overrides=[
+        Parameter('output', value=str(bag)), Parameter('discovery_period', value=0.1)])
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(source)
+    executor.add_node(recorder)
+    try:
+        assert recorder.params.discovery_period == 0.1 and recorder.params.topics == ()
+        assert recorder.describe_parameter('discovery_period').floating_point_range
+        assert recorder.wanted(f'{ns}/anything') and not recorder.wanted('/elsewhere/x')
+        assert not recorder.wanted('/rosout') and not recorder.wanted(f'{ns}/_hidden')
+        assert spin_until(executor, lambda: fin_pub.get_subscription_count() >= 1 and
+                          recorder.counts.get(f'{ns}/helical_path') == 1)
+        for i in range(25):
+            msg = FinCommand()
+            msg.freq_left = float(i)
+            fin_pub.publish(msg)
+        assert spin_until(executor, lambda: recorder.counts.get(f'{ns}/fin_command') == 25)
+        recorder.close()
+        recorder.close()   # idempotent
+        assert recorder.counts == {f'{ns}/fin_command': 25, f'{ns}/helical_path': 1}
+    finally:
+        executor.shutdown()
+        recorder.destroy_node()
+        source.destroy_node()
+    with AnyReader([bag]) as reader:
+        got = {}
+        for conn, _, raw in reader.messages():
+            got.setdefault(conn.topic, []).append(reader.deserialize(raw, conn.msgtype))
+    assert [m.freq_left for m in got[f'{ns}/fin_command']] == [float(i) for i in range(25)]
+    assert got[f'{ns}/helical_path'][0].radius == 1.1
