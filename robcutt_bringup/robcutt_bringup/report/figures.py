@@ -1,0 +1,120 @@
+"""The figures of a run, after the paper's Figs. 9-12 (N = 1) and 14-17 (N = 2).
+
+Each function takes the run's series and returns a matplotlib Figure (Agg backend,
+no display needed); :func:`write_figures` saves all four as PNG.
+"""
+from __future__ import annotations
+
+import os
+
+import matplotlib
+
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from robcutt_bringup.report.extract import RunSeries  # noqa: E402
+
+DPI = 120
+FIGURES = {   # file name -> (function name, paper figures)
+    'path_3d.png': ('path_3d', 'Figs. 9 and 14'),
+    'path_error.png': ('path_error', 'Figs. 10 and 15'),
+    'body_velocity.png': ('body_velocity', 'Figs. 11 and 16'),
+    'fin_parameters.png': ('fin_parameters', 'Figs. 12 and 17'),
+}
+
+
+def path_3d(run: RunSeries):
+    """Figs. 9/14: desired helix (red dotted) and actual path (blue), z = depth down."""
+    fig = plt.figure(figsize=(7, 6))
+    ax = fig.add_subplot(projection='3d')
+    helix = run.helix.sample(max_spacing=0.02)
+    xyz = run.position.values
+    ax.plot(helix[:, 0], helix[:, 1], helix[:, 2], 'r:', linewidth=2, label='desired path')
+    ax.plot(xyz[:, 0], xyz[:, 1], xyz[:, 2], 'b-', linewidth=1.2, label='actual path')
+    ax.scatter(*xyz[0], color='k', marker='o', label='initial position')
+    ax.scatter(*run.helix.end_point, color='g', marker='*', s=80, label='target')
+    ax.set_xlabel('x [m]')
+    ax.set_ylabel('y [m]')
+    ax.set_zlabel('z (depth) [m]')
+    ax.invert_zaxis()
+    ax.legend(loc='upper left')
+    ax.set_title('Desired path and actual path')
+    return fig
+
+
+def path_error(run: RunSeries, errors: np.ndarray, threshold: float | None = None,
+               landing_time: float | None = None):
+    """Figs. 10/15: the 3-step path-following error of Sec. VI against time."""
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.plot(run.position.t, errors, 'b-', label='path-following error')
+    if threshold is not None:
+        ax.axhline(threshold, color='gray', linestyle='--', linewidth=0.8,
+                   label=f'landing threshold {threshold:g} m')
+    if landing_time is not None:
+        ax.axvline(landing_time, color='g', linestyle=':', label=f'landed at {landing_time:.1f} s')
+    ax.set_xlabel('t [s]')
+    ax.set_ylabel('error [m]')
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    ax.set_title('Time evolution of the path-following error')
+    fig.tight_layout()
+    return fig
+
+
+def body_velocity(run: RunSeries):
+    """Figs. 11/16: body velocities u, v, w (blue) and the desired surge speed (red dotted)."""
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 6))
+    labels = ('u [m/s]', 'v [m/s]', 'w [m/s]')
+    if run.velocity is not None:
+        for i, ax in enumerate(axes):
+            ax.plot(run.velocity.t, run.velocity.values[:, i], 'b-', linewidth=1)
+    if run.setpoint is not None:
+        axes[0].plot(run.setpoint.t, run.setpoint.values[:, 0], 'r:', linewidth=2, label='u_d')
+        axes[0].legend()
+    for ax, label in zip(axes, labels):
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[-1].set_xlabel('t [s]')
+    axes[0].set_title('Time evolution of the body-fixed velocity')
+    fig.tight_layout()
+    return fig
+
+
+def fin_parameters(run: RunSeries):
+    """Figs. 12/17: F_L, F_R [Hz], A, phi, theta_B [deg] of the fin command."""
+    fig, axes = plt.subplots(4, 1, sharex=True, figsize=(7, 8))
+    if run.fins is not None:
+        t, v = run.fins.t, run.fins.values
+        axes[0].plot(t, v[:, 0], 'b-', label='F_L')
+        axes[0].plot(t, v[:, 1], 'r--', label='F_R')
+        axes[0].legend()
+        axes[1].plot(t, np.degrees(v[:, 2]), 'b-')
+        axes[2].plot(t, np.degrees(v[:, 3]), 'b-')
+        axes[3].plot(t, np.degrees(v[:, 4]), 'b-')
+    for ax, label in zip(axes, ('frequency [Hz]', 'A [deg]', 'phi [deg]', 'theta_B [deg]')):
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[-1].set_xlabel('t [s]')
+    axes[0].set_title('Control parameters of the propagating waves on both fins')
+    fig.tight_layout()
+    return fig
+
+
+def write_figures(run: RunSeries, errors: np.ndarray, out_dir: str, threshold: float,
+                  landing_time: float | None) -> list:
+    """Save the four figures as PNG in ``out_dir``; returns their paths."""
+    os.makedirs(out_dir, exist_ok=True)
+    figures = {
+        'path_3d.png': path_3d(run),
+        'path_error.png': path_error(run, errors, threshold, landing_time),
+        'body_velocity.png': body_velocity(run),
+        'fin_parameters.png': fin_parameters(run),
+    }
+    paths = []
+    for name, fig in figures.items():
+        path = os.path.join(out_dir, name)
+        fig.savefig(path, dpi=DPI)
+        plt.close(fig)
+        paths.append(path)
+    return paths
