@@ -37,7 +37,6 @@ $(BUILD_STAMP): $(VENV_STAMP) $(SOURCES)
 	touch $@
 
 run: $(BUILD_STAMP)
-	$(ENTER)
 	tools/main_job.sh $(RUN_ARGS)
 
 test: $(BUILD_STAMP)

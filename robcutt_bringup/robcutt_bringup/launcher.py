@@ -99,6 +99,8 @@ def make_processes(args, scenario, seed: int, run_dir: str) -> tuple:
         if name == 'vehicle':
             settings = dict(scenario.parameters['vehicle'].get('node', {}))
             settings.update({'seed': seed, 'clock_mode': args.clock})
+            if args.record:
+                settings['wait_for_subscriber'] = 'recorder'
             extra['node'] = settings
         params = write_params(run_dir, scenario, name, extra)
         ros_args = ['-r', f'__ns:=/{args.namespace}', '-r', f'__node:={name}',
@@ -107,8 +109,10 @@ def make_processes(args, scenario, seed: int, run_dir: str) -> tuple:
                                  os.path.join(run_dir, f'{name}.log')))
     recorder = None
     if args.record:
+        # The recorder keeps the wall clock even in lockstep: its discovery and flush
+        # timers must run before the vehicle publishes /clock. Stamps carry sim time.
         ros_args = ['-r', f'__ns:=/{args.namespace}', '-p', f'output:={args.record}',
-                    '-p', f'use_sim_time:={str(lockstep).lower()}']
+                    '-p', 'discovery_period:=0.1']
         recorder = NodeProcess('recorder', 'robcutt_bringup', 'recorder', ros_args,
                                os.path.join(run_dir, 'recorder.log'))
     return nodes, recorder
@@ -152,6 +156,8 @@ def main(argv=None) -> int:
             started.append(p)
             _write_pids(run_dir, started)
         _wait_for_path(executor, monitor, started)
+        if recorder:
+            _wait_for_recorder(executor, monitor, args.namespace, started)
         nodes[-1].start(env)
         started.append(nodes[-1])
         _write_pids(run_dir, started)
@@ -222,6 +228,26 @@ def _write_pids(run_dir: str, started: list) -> None:
     """``<run-dir>/pids.json``: node name -> process id, for operators and tests."""
     with open(os.path.join(run_dir, 'pids.json'), 'w') as f:
         json.dump({p.name: p.process.pid for p in started}, f)
+
+
+def _wait_for_recorder(executor, monitor, namespace: str, started, timeout: float = 30.0):
+    """Start the vehicle only once the recorder subscribes to every published topic."""
+    prefix = f'/{namespace}/'
+
+    def ready() -> bool:
+        topics = [t for t, _ in monitor.get_topic_names_and_types() if t.startswith(prefix)]
+        published = [t for t in topics if any(i.node_name != 'bringup_monitor' for i in
+                                              monitor.get_publishers_info_by_topic(t))]
+        return bool(published) and all(
+            any(i.node_name == 'recorder' for i in monitor.get_subscriptions_info_by_topic(t))
+            for t in published)
+    deadline = time.monotonic() + timeout
+    while not ready():
+        if time.monotonic() > deadline or any(p.poll() is not None for p in started):
+            print('bringup: the recorder did not subscribe to every topic in time',
+                  file=sys.stderr)
+            return
+        executor.spin_once(timeout_sec=0.05)
 
 
 def _wait_for_path(executor, monitor, started, timeout: float = 30.0) -> None:

@@ -82,3 +82,4 @@
       startup_timeout: 60.0 # [s] wall time to wait for the graph to answer the first pose
       resend_period: 0.2    # [s] re-send period of the first pose in lockstep
       max_steps: 0          # stop after this many steps (0: run until shut down)
+      wait_for_subscriber: ""   # node (e.g. recorder) to subscribe to every output before step 0

@@ -1,5 +1,4 @@
 """Linear ESOs (eqs. 15 and 20, bandwidth parameterisation) on integrator plants."""
-import numpy as np
 import pytest
 
 from robcutt_control.adrc.eso import LinearESO2, LinearESO3

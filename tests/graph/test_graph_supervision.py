@@ -44,7 +44,7 @@ def test_killing_one_node_stops_the_launcher_non_zero_naming_it(tmp_path, victim
             launcher.kill()
     assert launcher.returncode == 1
     assert f'node {victim} exited with code -9' in err
-    assert elapsed < 2.0          # detected, every other node stopped in order, exited
+    assert elapsed < 2.0, f"launcher took {elapsed:.2f} s"   # detected, others stopped, exited
     for name, pid in pids.items():                  # every child is gone
         with pytest.raises(ProcessLookupError):
             os.kill(pid, 0)

@@ -19,13 +19,12 @@ import dataclasses
 import math
 from typing import Callable
 
-import rclpy
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from robcutt_common import qos, topics
+from robcutt_common.node_main import run_node
 from robcutt_common.conversions import quaternion_to_yaw, stamp_to_ns
 from robcutt_common.ros_params import ParameterBinding, log_summary
 from robcutt_common.spec import param, validate
@@ -150,19 +149,4 @@ class ControllerNode(Node):
 
 
 def run(channel: Channel, args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = ControllerNode(channel)
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as exc:
-        rclpy.logging.get_logger(channel.node_name).fatal(f'invalid parameters: {exc}')
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node(channel.node_name, lambda: ControllerNode(channel), args)

@@ -14,12 +14,11 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import rclpy
 from geometry_msgs.msg import WrenchStamped
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from robcutt_common import qos, topics
+from robcutt_common.node_main import run_node
 from robcutt_common.conversions import ns_to_stamp, stamp_to_ns
 from robcutt_common.fin import FinSetpoint
 from robcutt_common.ros_params import ParameterBinding, log_summary
@@ -118,22 +117,7 @@ class FinAllocationNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = FinAllocationNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as exc:
-        rclpy.logging.get_logger('fin_allocation').fatal(f'invalid parameters: {exc}')
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node('fin_allocation', FinAllocationNode, args)
 
 
 if __name__ == '__main__':

@@ -10,12 +10,11 @@ from __future__ import annotations
 
 import math
 
-import rclpy
 from geometry_msgs.msg import PoseStamped
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from robcutt_common import qos, topics
+from robcutt_common.node_main import run_node
 from robcutt_common.conversions import stamp_to_ns
 from robcutt_common.ros_params import ParameterBinding, log_summary
 from robcutt_guidance.los import GuidanceOutput, LosGuidance, LosParams
@@ -97,22 +96,7 @@ def setpoint_message(out: GuidanceOutput, header) -> GuidanceSetpoint:
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = GuidanceNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as exc:
-        rclpy.logging.get_logger('guidance').fatal(f'invalid parameters: {exc}')
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node('guidance', GuidanceNode, args)
 
 
 if __name__ == '__main__':

@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import dataclasses
 
-import rclpy
 from geometry_msgs.msg import PointStamped, PoseStamped
 from nav_msgs.msg import Path
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from std_msgs.msg import String
 
 from robcutt_common import qos, topics
+from robcutt_common.node_main import run_node
 from robcutt_common.ros_params import ParameterBinding, log_summary
 from robcutt_guidance.helix import PathGeneratorParams
 from robcutt_guidance.nodes.helix_msg import helix_to_msg, helix_to_path
@@ -102,22 +101,7 @@ def _finite(v: float) -> bool:
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = PathGeneratorNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as exc:
-        rclpy.logging.get_logger('path_generator').fatal(f'invalid parameters: {exc}')
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node('path_generator', PathGeneratorNode, args)
 
 
 if __name__ == '__main__':

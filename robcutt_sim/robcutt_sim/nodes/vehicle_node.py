@@ -24,11 +24,11 @@ import time
 import rclpy
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from robcutt_common import qos, topics
+from robcutt_common.node_main import run_node
 from robcutt_common.conversions import ns_to_stamp, seconds_to_ns, stamp_to_ns, yaw_to_quaternion
 from robcutt_common.fin import FinSetpoint
 from robcutt_common.ros_params import ParameterBinding, log_summary
@@ -55,6 +55,9 @@ class VehicleNodeSettings:
     resend_period: float = param(0.2, 'lockstep: wall period of re-sending the first pose',
                                  's', min=0.0, min_exclusive=True)
     max_steps: int = param(0, 'stop after this many steps (0: run until shut down)', min=0)
+    wait_for_subscriber: str = param('', 'name of a node (e.g. the recorder) that must '
+                                     'subscribe to every vehicle output before the first '
+                                     "step, so it misses nothing ('' = do not wait)")
 
     def __post_init__(self):
         validate(self)
@@ -83,8 +86,9 @@ class VehicleNode(Node):
         self.create_subscription(FinCommand, topics.FIN_COMMAND, self._on_fin_command,
                                  qos.CONTROL)
         self._wall_t0 = None
-        if not self.lockstep:
-            self.create_timer(self._params.period, self._realtime_tick)
+
+    def start_realtime(self) -> None:
+        self.create_timer(self._params.period, self._realtime_tick)
 
     # -- inputs ---------------------------------------------------------------------
     def _on_fin_command(self, msg: FinCommand) -> None:
@@ -155,6 +159,14 @@ class VehicleNode(Node):
         wrench.wrench.force.x, wrench.wrench.force.z, wrench.wrench.torque.z = x_f, z_f, n_f
         self.pub_wrench.publish(wrench)
 
+    def outputs_subscribed_by(self, name: str) -> bool:
+        """True once node ``name`` subscribes to every output topic of this node."""
+        for pub in (self.pub_pose, self.pub_odom, self.pub_truth, self.pub_wrench):
+            infos = self.get_subscriptions_info_by_topic(pub.topic_name)
+            if not any(i.node_name == name for i in infos):
+                return False
+        return True
+
     def finished(self) -> bool:
         return 0 < self.settings.max_steps <= self._steps
 
@@ -219,29 +231,32 @@ def run_lockstep(node: VehicleNode, executor) -> None:
         node.advance()
 
 
+def wait_for_subscriber(node: VehicleNode, executor) -> None:
+    name = node.settings.wait_for_subscriber
+    if not name:
+        return
+    deadline = time.monotonic() + node.settings.startup_timeout
+    while rclpy.ok() and not node.outputs_subscribed_by(name):
+        if time.monotonic() > deadline:
+            node.get_logger().warning(f'{name} did not subscribe to every output within '
+                                      f'{node.settings.startup_timeout} s; starting anyway')
+            return
+        executor.spin_once(timeout_sec=0.05)
+    node.get_logger().info(f'{name} subscribes to every output: starting')
+
+
+def spin(node: VehicleNode, executor) -> None:
+    wait_for_subscriber(node, executor)
+    if node.lockstep:
+        run_lockstep(node, executor)
+    else:
+        node.start_realtime()
+        while rclpy.ok() and not node.finished():
+            executor.spin_once(timeout_sec=0.1)
+
+
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = VehicleNode()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        if node.lockstep:
-            run_lockstep(node, executor)
-        else:
-            while rclpy.ok() and not node.finished():
-                executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as exc:
-        (node.get_logger() if node else rclpy.logging.get_logger('vehicle')).fatal(str(exc))
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node('vehicle', VehicleNode, args, spin)
 
 
 if __name__ == '__main__':
