@@ -6,12 +6,14 @@
 Starts every node as its own process (as ``ros2 run`` would) with the scenario's
 parameters, on a private ROS domain with localhost discovery; supervises them; ends
 the run when the target is reached or the time limit passes; stops the nodes in order
-(vehicle first, the recorder last, so the bag is finalised); prints a summary (the
+(the vehicle first, then the chain with the recorder, which drains and finalises the
+bag); prints a summary (the
 same object as ``simulate --json``). If a node exits on its own, every other node is
 stopped and the launcher exits non-zero, naming the node and its exit code.
 
 Exit codes: 0 target reached, 3 time limit without reaching it, 1 a node failed,
-2 bad arguments, 130/143 interrupted by SIGINT/SIGTERM.
+2 bad arguments or a domain that already has robcutt nodes, 130/143 interrupted by
+SIGINT/SIGTERM.
 """
 from __future__ import annotations
 
@@ -26,6 +28,7 @@ import time
 import rclpy
 import yaml
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
 
 from robcutt_bringup.closed_loop import COL, check_parameters, log_metrics, summary_object
 from robcutt_bringup.graph_monitor import GraphMonitor
@@ -69,6 +72,15 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--domain-id', type=int, default=None,
                         help='ROS domain (default: claim a free one)')
     parser.add_argument('--quiet', action='store_true', help='no progress lines')
+    parser.add_argument('--on-node-exit', choices=('stop', 'restart'), default='stop',
+                        help='a control-chain node that exits: stop every node (default) '
+                        'or restart it (at most --max-restarts times); the vehicle and the '
+                        'recorder always stop the run')
+    parser.add_argument('--max-restarts', type=int, default=3, metavar='N')
+    parser.add_argument('--allow-shared-domain', action='store_true',
+                        help='start even if the domain already has robcutt nodes on it')
+    parser.add_argument('--across-hosts', action='store_true',
+                        help='discover peers on the subnet, not only on this machine')
     return parser
 
 
@@ -127,7 +139,8 @@ def main(argv=None) -> int:
         print(f'bringup: {exc}', file=sys.stderr)
         return 2
     seed = scenario.seed if args.seed is None else args.seed
-    env = isolate_environment(dict(os.environ), domain_id=args.domain_id)
+    env = isolate_environment(dict(os.environ), domain_id=args.domain_id,
+                              across_hosts=args.across_hosts)
     os.environ.update(env)
     run_dir = args.run_dir or tempfile.mkdtemp(prefix=f'robcutt-{scenario.name}-')
     os.makedirs(run_dir, exist_ok=True)
@@ -143,13 +156,25 @@ def main(argv=None) -> int:
 
     old_handlers = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT,
                                                                     signal.SIGTERM)}
-    rclpy.init(args=['--ros-args', '-r', f'__ns:=/{args.namespace}'])
+    # The launcher handles SIGINT/SIGTERM itself (stop the nodes in order, finish the bag);
+    # rclpy's own handler would shut the context down under it.
+    rclpy.init(args=['--ros-args', '-r', f'__ns:=/{args.namespace}'],
+               signal_handler_options=SignalHandlerOptions.NO)
     monitor = GraphMonitor()
     executor = SingleThreadedExecutor()
     executor.add_node(monitor)
     started = []
     outcome, failed = 'time limit', None
+    restarts = 0
     wall0 = time.perf_counter()
+    others = _robcutt_nodes_on_domain(executor, monitor)
+    if others and not args.allow_shared_domain:
+        print(f'bringup: ROS_DOMAIN_ID {env["ROS_DOMAIN_ID"]} already has robcutt nodes '
+              f'({", ".join(others)}); two runs must never drive one vehicle. Choose another '
+              '--domain-id, or pass --allow-shared-domain', file=sys.stderr)
+        monitor.destroy_node()
+        rclpy.try_shutdown()
+        return 2
     try:
         for p in ([recorder] if recorder else []) + nodes[:-1]:
             p.start(env)
@@ -166,9 +191,18 @@ def main(argv=None) -> int:
             executor.spin_once(timeout_sec=0.05)
             for p in started:
                 code = p.poll()
-                if code is not None and not p.stopping:
-                    failed = (p.name, code)
-                    break
+                if code is None or p.stopping:
+                    continue
+                if (args.on_node_exit == 'restart' and p.name not in ('vehicle', 'recorder')
+                        and restarts < args.max_restarts):
+                    restarts += 1
+                    print(f'bringup: node {p.name} exited with code {code}; restarting it '
+                          f'({restarts}/{args.max_restarts})', file=sys.stderr, flush=True)
+                    p.start(env)
+                    _write_pids(run_dir, started)
+                    continue
+                failed = (p.name, code)
+                break
             if failed:
                 outcome = 'node failed'
                 break
@@ -192,11 +226,16 @@ def main(argv=None) -> int:
     finally:
         for s, h in old_handlers.items():
             signal.signal(s, h)
-        # Stop order: the beat first, then the control chain, the recorder last.
+        # Stop order: the beat (the vehicle) first, so nothing new enters the chain; then
+        # the chain and the recorder together: the recorder drains its queues until they
+        # stay empty (0.2 s) before it finishes the bag, so it still takes the chain's
+        # last messages.
         vehicle = [p for p in started if p.name == 'vehicle']
-        chain = [p for p in started if p.name not in ('vehicle', 'recorder')]
-        rec = [p for p in started if p.name == 'recorder']
-        codes = stop_all([vehicle, chain, rec], STOP_TIMEOUT)
+        rest = [p for p in started if p.name != 'vehicle']
+        t_stop = time.monotonic()
+        codes = stop_all([vehicle, rest], STOP_TIMEOUT)
+        say('bringup: stopped ' + ', '.join(f'{p.name} {p.stop_time - t_stop:.2f} s'
+                                             for p in started if p.stop_time is not None))
     # Drain what is still queued from the stopped graph.
     for _ in range(20):
         executor.spin_once(timeout_sec=0.01)
@@ -222,6 +261,25 @@ def main(argv=None) -> int:
     if interrupted is not None:
         return 128 + interrupted
     return 0 if outcome == 'target reached' else 3
+
+
+def _robcutt_nodes_on_domain(executor, monitor, wait: float = 2.5) -> list:
+    """Names of robcutt nodes already on this domain.
+
+    A new participant takes up to ~1.7 s (measured with Fast DDS on localhost) to
+    discover the existing ones, hence ``wait``; it ends early once one is found.
+    """
+    own = {name for name, _, _ in NODES} | {'recorder', 'bringup_monitor'}
+
+    def found() -> list:
+        return sorted(f'{ns.rstrip("/")}/{name}'
+                      for name, ns in monitor.get_node_names_and_namespaces()
+                      if name in own and (name, ns) != (monitor.get_name(),
+                                                        monitor.get_namespace()))
+    deadline = time.monotonic() + wait
+    while time.monotonic() < deadline and not found():
+        executor.spin_once(timeout_sec=0.05)
+    return found()
 
 
 def _write_pids(run_dir: str, started: list) -> None:

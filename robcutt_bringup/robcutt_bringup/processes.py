@@ -33,10 +33,11 @@ class NodeProcess:
     log_path: str
     process: subprocess.Popen | None = None
     stopping: bool = False
+    stop_time: float | None = None   # time.monotonic() when it was seen to have exited
 
     def start(self, env: dict) -> None:
         cmd = [executable_path(self.package, self.executable), '--ros-args', *self.ros_args]
-        log = open(self.log_path, 'w')
+        log = open(self.log_path, 'a')   # a restart appends to the same log
         self.process = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT,
                                         stdin=subprocess.DEVNULL, start_new_session=True)
         log.close()
@@ -79,4 +80,5 @@ def stop_all(groups: list, timeout: float) -> dict:
                 p.signal(signal.SIGKILL)
                 p.process.wait()
             codes[p.name] = p.process.returncode
+            p.stop_time = time.monotonic()
     return codes

@@ -1,0 +1,130 @@
+"""Launcher behaviour under faults: Ctrl-C mid-run, restart policy, a shared domain."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+from rosbags.highlevel import AnyReader
+
+from robcutt_bringup.processes import executable_path
+from robcutt_common.isolation import claim_domain_id
+
+pytestmark = pytest.mark.graph
+
+
+def _bringup(*args, **kw):
+    return subprocess.Popen([executable_path('robcutt_bringup', 'bringup'), '--quiet', *args],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+
+
+def _pids(run_dir, timeout=60.0, want='vehicle'):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            pids = json.loads((run_dir / 'pids.json').read_text())
+            if want in pids:
+                return pids
+        except (OSError, ValueError):
+            pass
+        time.sleep(0.1)
+    raise AssertionError('the launcher did not start the vehicle')
+
+
+def _gone(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    return False
+
+
+def test_sigint_mid_run_stops_every_child_within_2_s_and_the_bag_is_valid(tmp_path):
+    bag = tmp_path / 'bag'
+    launcher = _bringup('--scenario', 'paper_n1', '--clock', 'realtime', '--record', str(bag),
+                        '--run-dir', str(tmp_path / 'run'))
+    try:
+        pids = _pids(tmp_path / 'run')
+        time.sleep(6.0)
+        t0 = time.monotonic()
+        launcher.send_signal(signal.SIGINT)
+        out, err = launcher.communicate(timeout=15)
+        elapsed = time.monotonic() - t0
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    assert launcher.returncode == 128 + signal.SIGINT, err
+    assert elapsed < 2.0, f'{elapsed:.2f} s'     # every child ended, the bag finished
+    assert all(_gone(pid) for pid in pids.values())
+    with AnyReader([bag]) as reader:                     # a third-party reader opens it
+        counts = {c.topic: c.msgcount for c in reader.connections}
+
+        def stamps(suffix):
+            conns = [c for c in reader.connections if c.topic == f'/robcutt/{suffix}']
+            return sorted({(m.header.stamp.sec, m.header.stamp.nanosec) for m in
+                           (reader.deserialize(raw, c.msgtype)
+                            for c, _, raw in reader.messages(conns))})
+        commands, poses = stamps('fin_command'), stamps('pose')
+    assert len(commands) >= 40                         # several seconds at 20 Hz
+    # nothing lost up to the stop: every pose between the first and the last fin command
+    # has its fin command in the bag, and no command lacks its pose
+    assert set(commands) <= set(poses)
+    between = [p for p in poses if commands[0] <= p <= commands[-1]]
+    assert between == commands
+    assert counts['/robcutt/ground_truth'] >= len(commands)
+
+
+def test_restart_policy_restarts_a_killed_controller_and_the_run_goes_on(tmp_path):
+    launcher = _bringup('--scenario', 'paper_n1', '--clock', 'realtime', '--run-dir',
+                        str(tmp_path / 'run'), '--on-node-exit', 'restart')
+    try:
+        pids = _pids(tmp_path / 'run')
+        time.sleep(3.0)
+        os.kill(pids['heading_controller'], signal.SIGKILL)
+        deadline = time.monotonic() + 20
+        while time.monotonic() < deadline:
+            new = json.loads((tmp_path / 'run' / 'pids.json').read_text())
+            if new['heading_controller'] != pids['heading_controller']:
+                break
+            time.sleep(0.2)
+        assert new['heading_controller'] != pids['heading_controller']
+        time.sleep(3.0)
+        assert launcher.poll() is None                   # the run goes on
+        log = (tmp_path / 'run' / 'heading_controller.log').read_text()
+        assert log.count('heading_controller parameters') == 2   # started twice
+        launcher.send_signal(signal.SIGINT)
+        out, err = launcher.communicate(timeout=15)
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    assert 'node heading_controller exited with code -9; restarting it (1/3)' in err
+    assert launcher.returncode == 128 + signal.SIGINT
+
+
+def test_the_launcher_refuses_a_domain_that_has_robcutt_nodes(tmp_path):
+    domain = claim_domain_id()
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain))
+    squatter = subprocess.Popen([sys.executable, '-c', textwrap.dedent('''
+        import rclpy
+        rclpy.init()
+        node = rclpy.create_node('vehicle', namespace='robcutt')
+        print('ready', flush=True)
+        try:
+            rclpy.spin(node)
+        except KeyboardInterrupt:
+            pass
+    ''')], env=env, stdout=subprocess.PIPE, text=True)
+    try:
+        assert squatter.stdout.readline().strip() == 'ready'
+        time.sleep(0.5)
+        out = subprocess.run([executable_path('robcutt_bringup', 'bringup'), '--quiet',
+                              '--domain-id', str(domain), '--time-limit', '1'],
+                             capture_output=True, text=True, timeout=60, env=env)
+    finally:
+        squatter.send_signal(signal.SIGINT)
+        squatter.wait(timeout=10)
+    assert out.returncode == 2
+    assert f'ROS_DOMAIN_ID {domain} already has robcutt nodes (/robcutt/vehicle)' in out.stderr
