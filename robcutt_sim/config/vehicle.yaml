@@ -75,6 +75,26 @@
       max_velocity_gap: 1.0       # [s] longer gaps restart the differentiation
       history_length: 2.0         # [s] true-state history kept for the latency
 
+    faults:                 # seeded fault injection, robcutt_sim.faults (issue 5); all off
+      dropout_fraction: 0.0       # [-] extra probability that a pose is lost
+      extra_latency: 0.0          # [s] extra age of every delivered pose
+      noise_burst_probability: 0.0  # [-] per sample, that a noise burst starts (0 = off)
+      noise_burst_duration: 1.0   # [s] length of a burst
+      noise_burst_sigma_xy: 0.03  # [m] extra x, y noise std during a burst
+      noise_burst_sigma_z: 0.01   # [m] extra depth noise std during a burst
+      noise_burst_sigma_psi: 0.08726646259971647  # [rad] 5 deg extra heading noise std
+      freeze_start: 0.0           # [s] the tracking system freezes at this time ...
+      freeze_duration: 0.0        # [s] ... for this long (0 = off)
+      freeze_output: hold         # hold: re-deliver the last sample, old stamp; silent: nothing
+      current_step_time: 0.0      # [s] from this time on ...
+      current_step: [0.0, 0.0]    # [m/s] ... this earth-frame current (V_x, V_y) is added
+
+    work_volume:            # the pool, robcutt_sim.work_volume; z = depth, down
+      enabled: true
+      min: [0.0, 0.0, 0.0]  # [m] origin corner
+      max: [5.0, 4.0, 1.1]  # [m] 5 x 4 m, 1.1 m deep
+      margin: 0.1           # [m] beyond the box by more than this: safe command, run ends
+
     node:                   # node adapter (robcutt_sim.nodes.vehicle_node)
       seed: 1               # seed of the disturbance and tracking-noise streams
       clock_mode: realtime  # realtime (wall clock, 20 Hz) or lockstep (publish /clock, wait for fins)
@@ -82,4 +102,4 @@
       startup_timeout: 60.0 # [s] wall time to wait for the graph to answer the first pose
       resend_period: 0.2    # [s] re-send period of the first pose in lockstep
       max_steps: 0          # stop after this many steps (0: run until shut down)
-      wait_for_subscriber: ""   # node (e.g. recorder) to subscribe to every output before step 0
+      wait_for_subscribers: ""  # nodes (e.g. recorder) to subscribe to every output before step 0

@@ -19,6 +19,9 @@ simulator reproduces that pipeline rather than handing out perfect velocities:
    ``velocity_filter_time_constant`` (0 disables it), then rotated into the body frame with
    the measured heading: u = x' cos psi + y' sin psi, v = -x' sin psi + y' cos psi, w = z',
    r = psi'.  Unfiltered, the std of u is about sqrt(2) sigma_xy / h.
+5. **Injected faults** (optional, :mod:`robcutt_sim.faults`): ``measure(t, faults)`` adds the
+   faults of that sample (extra dropouts, extra latency, burst noise, a frozen tracker) on top
+   of the above, after this object's own random draws, so its stream stays the same.
 """
 from __future__ import annotations
 
@@ -113,6 +116,7 @@ class TrackingSystem:
         self._burst_until = -math.inf
         self._last_t = None
         self._last_result = None
+        self._last_delivered = None  # last fresh sample, re-delivered by a frozen tracker
         self.dropouts = 0
         self.samples = 0
 
@@ -141,10 +145,12 @@ class TrackingSystem:
         a = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
         return (1.0 - a) * self._poses[i - 1] + a * self._poses[i]
 
-    def measure(self, t: float) -> Measurement | None:
+    def measure(self, t: float, faults=None) -> Measurement | None:
         """The sample delivered at control time t, or None on a dropout.
 
-        Asking twice for the same t returns the same result without new random draws.
+        ``faults`` (a :class:`robcutt_sim.faults.SampleFaults`, or None) are the injected
+        faults of this sample. Asking twice for the same t returns the same result without
+        new random draws.
         """
         if self._last_t is not None and t == self._last_t:
             return self._last_result
@@ -160,20 +166,29 @@ class TrackingSystem:
             self._burst_until = t + p.burst_duration
         dropped = u_drop < p.dropout_probability or t < self._burst_until
         result = None
-        if dropped:
+        if faults is not None and faults.frozen:
+            result = self._last_delivered if faults.hold else None
+        elif dropped or (faults is not None and faults.drop):
             self.dropouts += 1
         else:
-            result = self._sample(t, noise, outlier if u_out < p.outlier_probability else None)
+            result = self._sample(t, noise, outlier if u_out < p.outlier_probability else None,
+                                  faults)
+            self._last_delivered = result
         self._last_t, self._last_result = t, result
         return result
 
-    def _sample(self, t, noise, outlier) -> Measurement:
+    def _sample(self, t, noise, outlier, faults=None) -> Measurement:
         p = self.params
-        true = self.true_pose_at(t - p.latency)
+        latency = p.latency if faults is None else p.latency + faults.extra_latency
+        true = self.true_pose_at(t - latency)
         x = true[0] + p.sigma_xy * noise[0]
         y = true[1] + p.sigma_xy * noise[1]
         z = true[2] + p.sigma_z * noise[2]
         psi_meas = true[3] + p.sigma_psi * noise[3]
+        if faults is not None:
+            x, y, z = x + faults.extra_noise[0], y + faults.extra_noise[1], \
+                z + faults.extra_noise[2]
+            psi_meas += faults.extra_noise[3]
         if outlier is not None:
             x += p.outlier_sigma * outlier[0]
             y += p.outlier_sigma * outlier[1]
@@ -203,4 +218,4 @@ class TrackingSystem:
         return Measurement(stamp=float(t), x=float(x), y=float(y), z=float(z),
                            psi=float(psi_wrapped), u=float(u), v=float(v), w=float(rate[2]),
                            r=float(rate[3]), position_valid=True,
-                           velocity_valid=velocity_valid, latency=p.latency)
+                           velocity_valid=velocity_valid, latency=latency)

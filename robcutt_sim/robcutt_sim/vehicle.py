@@ -8,10 +8,16 @@ holding the fin command, in this order:
    period, which varies over tens of seconds);
 2. the disturbances give tau_d and the current, held over the period;
 3. ``substeps`` fixed RK4 steps of eq. (1) (:mod:`robcutt_sim.dynamics`); every sub-step state
-   is recorded for the tracking latency.
+   is recorded for the tracking latency;
+4. the work volume (:mod:`robcutt_sim.work_volume`): once the true position is more than the
+   margin outside the pool, :attr:`SimulatedVehicle.outside_work_volume` holds the reason and
+   every later period applies the safe command (zero frequency, neutral deflection) whatever
+   the setpoint.
 
-Randomness: ``np.random.SeedSequence(seed).spawn(2)`` gives independent streams to the
-disturbances and the tracking system, so the same seed gives the same run bit for bit.
+Randomness: ``np.random.SeedSequence(seed).spawn(3)`` gives independent streams to the
+disturbances, the tracking system and the injected faults (:mod:`robcutt_sim.faults`, only
+drawn when a fault is on), so the same seed gives the same run bit for bit, and a run with
+faults off is the run of a vehicle without fault injection.
 """
 from __future__ import annotations
 
@@ -27,8 +33,10 @@ from robcutt_common.spec import algorithm_parameters, from_mapping, param, ros_p
 
 from robcutt_sim.disturbances import DisturbanceParams, Disturbances
 from robcutt_sim.dynamics import PlantParams, body_current, rk4_step
+from robcutt_sim.faults import FaultInjector, FaultParams, any_active
 from robcutt_sim.fins import FinDriver, FinParams
 from robcutt_sim.tracking import Measurement, TrackingParams, TrackingSystem
+from robcutt_sim.work_volume import WorkVolumeParams, violation
 
 _TWO_PI = 2.0 * math.pi
 
@@ -41,6 +49,8 @@ class VehicleParams:
     fins: FinParams = dataclasses.field(default=FinParams())
     disturbances: DisturbanceParams = dataclasses.field(default=DisturbanceParams())
     tracking: TrackingParams = dataclasses.field(default=TrackingParams())
+    faults: FaultParams = dataclasses.field(default=FaultParams())
+    work_volume: WorkVolumeParams = dataclasses.field(default=WorkVolumeParams())
     period: float = param(0.05, 'control period h (Sec. VI)', 's', min=0.0, min_exclusive=True)
     substeps: int = param(10, 'fixed RK4 sub-steps per period', '', min=1)
     initial_pose: tuple = param((0.498, 0.592, 0.348, 6.172),
@@ -54,6 +64,11 @@ class VehicleParams:
 
     def __post_init__(self):
         validate(self)
+        age = self.tracking.latency + self.faults.extra_latency
+        if self.tracking.history_length <= age:
+            raise ValueError(f'VehicleParams: tracking.history_length = '
+                             f'{self.tracking.history_length} s must exceed tracking.latency + '
+                             f'faults.extra_latency = {age} s')
 
     @classmethod
     def from_file(cls, path: str | os.PathLike, node_name: str = '/**') -> 'VehicleParams':
@@ -71,10 +86,16 @@ class SimulatedVehicle:
     def __init__(self, params: VehicleParams, seed: int, initial_pose=None,
                  initial_velocity=None):
         self.params = params
-        dist_seq, track_seq = np.random.SeedSequence(seed).spawn(2)
+        dist_seq, track_seq, fault_seq = np.random.SeedSequence(seed).spawn(3)
         self._fins = FinDriver(params.fins)
         self._disturbances = Disturbances(params.disturbances, np.random.default_rng(dist_seq))
         self._tracking = TrackingSystem(params.tracking, np.random.default_rng(track_seq))
+        self._faults = (FaultInjector(params.faults, np.random.default_rng(fault_seq))
+                        if any_active(params.faults) else None)
+        self._fault_t = None          # control time of the last fault draw [s]
+        self._sample_faults = None
+        self.safe_setpoint = FinSetpoint.safe(params.fins.amplitude_min,
+                                              params.fins.phase_initial)
         pose = params.initial_pose if initial_pose is None else initial_pose
         vel = params.initial_velocity if initial_velocity is None else initial_velocity
         state = np.concatenate([np.asarray(pose, dtype=float), np.asarray(vel, dtype=float)])
@@ -82,6 +103,11 @@ class SimulatedVehicle:
             raise ValueError(f'SimulatedVehicle: initial pose/velocity must be 4 finite '
                              f'values each, got {pose!r}, {vel!r}')
         self._state = state
+        outside = violation(params.work_volume, state[:3])
+        if outside is not None:
+            raise ValueError(f'SimulatedVehicle: the initial pose is outside the work volume: '
+                             f'{outside}')
+        self.outside_work_volume: str | None = None   # why the vehicle was stopped
         self._time = 0.0
         self._steps = 0
         self._current = self._disturbances.current_xy
@@ -116,19 +142,38 @@ class SimulatedVehicle:
         """How many non-finite fin commands were replaced by the safe command."""
         return self._fins.nonfinite_count
 
+    @property
+    def fault_injector(self) -> FaultInjector | None:
+        """The fault injector (its counters), or None when every fault is off."""
+        return self._faults
+
     def measure(self) -> Measurement | None:
-        """The tracking sample delivered now, or None on a dropout."""
-        return self._tracking.measure(self._time)
+        """The tracking sample delivered now, or None on a dropout.
+
+        With a frozen tracker in ``hold`` mode this is the last fresh sample again, with its
+        old stamp (``Measurement.stamp < time``).
+        """
+        if self._faults is None:
+            return self._tracking.measure(self._time)
+        if self._fault_t != self._time:      # one draw per control time, as the tracking
+            self._fault_t = self._time
+            self._sample_faults = self._faults.sample(self._time)
+        return self._tracking.measure(self._time, self._sample_faults)
 
     def step(self, setpoint: FinSetpoint) -> None:
-        """Advance one period h holding ``setpoint``."""
+        """Advance one period h holding ``setpoint`` (the safe command once outside the
+        work volume)."""
         p = self.params
         h = p.period
+        if self.outside_work_volume is not None:
+            setpoint = self.safe_setpoint
         u_water = self._state[4] - body_current(self._state[3], self._current)[0]
         x_f, z_f, n_f = self._fins.step(setpoint, u_water, h)
         tau = np.array([x_f, 0.0, z_f, n_f])
         tau_d, current = self._disturbances.step(self._time, h)
         self._current = np.asarray(current, dtype=float)
+        if self._faults is not None:
+            self._current = self._faults.current(self._time, self._current)
         dt = h / p.substeps
         for k in range(1, p.substeps + 1):
             self._state = rk4_step(self._state, tau, tau_d, p.plant, dt, self._current)
@@ -137,3 +182,8 @@ class SimulatedVehicle:
         self._time = self._steps * h
         self.last_tau = np.array([x_f, z_f, n_f])
         self.last_disturbance = np.asarray(tau_d, dtype=float)
+        if self.outside_work_volume is None:
+            reason = violation(p.work_volume, self._state[:3])
+            if reason is not None:
+                self.outside_work_volume = (f'left the work volume: {reason} at '
+                                            f't = {self._time:.2f} s')

@@ -15,9 +15,11 @@ DEG = math.pi / 180.0
 A30, PHI40 = 30 * DEG, 40 * DEG       # the paper's amplitude; n = 1 wave, lambda = 0.6 m
 CONFIG_PATH = Path(__file__).resolve().parents[2] / 'robcutt_sim' / 'config' / 'vehicle.yaml'
 CONFIG = VehicleParams.from_file(CONFIG_PATH)
+# Open water: the open-loop checks run for minutes, far beyond the 5 x 4 m pool.
 CALM = dataclasses.replace(CONFIG, initial_pose=(0.0, 0.0, 0.5, 0.0),
                            disturbances=dataclasses.replace(CONFIG.disturbances,
-                                                            enabled=False))
+                                                            enabled=False),
+                           work_volume=dataclasses.replace(CONFIG.work_volume, enabled=False))
 
 
 def _open_loop(fl, fr, seconds, defl=0.0, params=CALM):

@@ -15,6 +15,15 @@ Clock modes (parameter ``node.clock_mode``):
 
 In both modes the fin driver's watchdog (``robcutt_sim.watchdog``) replaces a command
 older than ``command_timeout`` with the safe command.
+
+Faults (``faults.*``, :mod:`robcutt_sim.faults`, off by default) act on what is published:
+a dropped pose is not published; a frozen tracker in ``hold`` mode re-publishes its last pose
+with its old stamp (lockstep then does not wait for an answer to it).
+
+Work volume (``work_volume.*``): once the vehicle is more than the margin outside the pool,
+the node logs the reason as an error, steps one period with the safe command (zero
+frequency, neutral deflection) and publishes that state, then exits with code
+``EXIT_OUTSIDE_WORK_VOLUME`` (4); the launcher names the node, the code and the log line.
 """
 from __future__ import annotations
 
@@ -38,6 +47,7 @@ from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
 from robcutt_sim.watchdog import select_command
 
 REALTIME, LOCKSTEP = 'realtime', 'lockstep'
+EXIT_OUTSIDE_WORK_VOLUME = 4   # exit code: the vehicle left the work volume
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,9 +65,9 @@ class VehicleNodeSettings:
     resend_period: float = param(0.2, 'lockstep: wall period of re-sending the first pose',
                                  's', min=0.0, min_exclusive=True)
     max_steps: int = param(0, 'stop after this many steps (0: run until shut down)', min=0)
-    wait_for_subscriber: str = param('', 'name of a node (e.g. the recorder) that must '
-                                     'subscribe to every vehicle output before the first '
-                                     "step, so it misses nothing ('' = do not wait)")
+    wait_for_subscribers: str = param('', 'comma-separated names of nodes (e.g. a recorder) '
+                                      'that must subscribe to every vehicle output before '
+                                      "the first step, so they miss nothing ('' = none)")
 
     def __post_init__(self):
         validate(self)
@@ -104,11 +114,13 @@ class VehicleNode(Node):
         self._command, self._command_stamp_ns = setpoint, stamp
 
     # -- one control period ---------------------------------------------------------
-    def stamp_ns(self) -> int:
-        """Stamp of the current step: sim time in lockstep, wall time in real time."""
+    def stamp_ns(self, t: float | None = None) -> int:
+        """Stamp of sim time t (default: the current step): sim time in lockstep, wall
+        time in real time."""
+        t = self.vehicle.time if t is None else t
         if self.lockstep:
-            return seconds_to_ns(self.vehicle.time)
-        return self._wall_t0 + seconds_to_ns(self.vehicle.time)
+            return seconds_to_ns(t)
+        return self._wall_t0 + seconds_to_ns(t)
 
     def publish_step(self, resend: bool = False) -> bool:
         """Publish clock, ground truth and (unless dropped) the tracking sample.
@@ -123,9 +135,10 @@ class VehicleNode(Node):
         self.pub_truth.publish(self._truth_message(stamp))
         if not resend:
             self.measurement = self.vehicle.measure()
-        if self.measurement is not None:
-            self.publish_measurement(stamp)
-        return self.measurement is not None
+        if self.measurement is None:
+            return False
+        self.publish_measurement(self.stamp_ns(self.measurement.stamp))
+        return self.measurement.stamp == self.vehicle.time   # a fresh sample, not a held one
 
     def publish_measurement(self, stamp: int) -> None:
         m = self.measurement
@@ -152,6 +165,9 @@ class VehicleNode(Node):
                                       throttle_duration_sec=1.0)
         self.vehicle.step(setpoint)
         self._steps += 1
+        self._publish_wrench()
+
+    def _publish_wrench(self) -> None:
         wrench = WrenchStamped()
         wrench.header.stamp.sec, wrench.header.stamp.nanosec = ns_to_stamp(self.stamp_ns())
         wrench.header.frame_id = topics.BODY_FRAME
@@ -168,7 +184,22 @@ class VehicleNode(Node):
         return True
 
     def finished(self) -> bool:
-        return 0 < self.settings.max_steps <= self._steps
+        return (0 < self.settings.max_steps <= self._steps
+                or self.outside_work_volume is not None)
+
+    @property
+    def outside_work_volume(self) -> str | None:
+        return self.vehicle.outside_work_volume
+
+    def stop_outside_work_volume(self) -> int:
+        """Log why, step once with the safe command, publish that state; the exit code."""
+        self.get_logger().error(f'{self.vehicle.outside_work_volume}: safe command '
+                                f'(zero frequency, neutral deflection), stopping the run')
+        self.vehicle.step(self._safe)   # the vehicle applies its safe command anyway
+        self._steps += 1
+        self._publish_wrench()
+        self.pub_truth.publish(self._truth_message(self.stamp_ns()))
+        return EXIT_OUTSIDE_WORK_VOLUME
 
     def _truth_message(self, stamp: int) -> Odometry:
         x, y, z, psi, u, v, w, r = self.vehicle.true_state
@@ -182,11 +213,14 @@ class VehicleNode(Node):
 
     # -- real time ------------------------------------------------------------------
     def _realtime_tick(self) -> None:
-        if self._wall_t0 is None:
-            self._wall_t0 = self.get_clock().now().nanoseconds
-            self.publish_step()
-            return
-        self.advance()
+        """One period of plant per timer tick; the current step is stamped with the wall
+        time of the tick (a late or skipped tick re-anchors the mapping from sim time to
+        wall time, so a stamp is never older than the tick that published it)."""
+        now = self.get_clock().now().nanoseconds
+        if self._wall_t0 is not None:
+            self._wall_t0 = now - seconds_to_ns(self.vehicle.time + self._params.period)
+            self.advance()
+        self._wall_t0 = now - seconds_to_ns(self.vehicle.time)
         self.publish_step()
 
     # -- lockstep -------------------------------------------------------------------
@@ -231,28 +265,31 @@ def run_lockstep(node: VehicleNode, executor) -> None:
         node.advance()
 
 
-def wait_for_subscriber(node: VehicleNode, executor) -> None:
-    name = node.settings.wait_for_subscriber
-    if not name:
+def wait_for_subscribers(node: VehicleNode, executor) -> None:
+    names = [n.strip() for n in node.settings.wait_for_subscribers.split(',') if n.strip()]
+    if not names:
         return
     deadline = time.monotonic() + node.settings.startup_timeout
-    while rclpy.ok() and not node.outputs_subscribed_by(name):
+    while rclpy.ok() and not all(node.outputs_subscribed_by(n) for n in names):
         if time.monotonic() > deadline:
-            node.get_logger().warning(f'{name} did not subscribe to every output within '
+            node.get_logger().warning(f'{names} did not subscribe to every output within '
                                       f'{node.settings.startup_timeout} s; starting anyway')
             return
         executor.spin_once(timeout_sec=0.05)
-    node.get_logger().info(f'{name} subscribes to every output: starting')
+    node.get_logger().info(f'{", ".join(names)} subscribe to every output: starting')
 
 
 def spin(node: VehicleNode, executor) -> None:
-    wait_for_subscriber(node, executor)
+    wait_for_subscribers(node, executor)
     if node.lockstep:
         run_lockstep(node, executor)
     else:
         node.start_realtime()
         while rclpy.ok() and not node.finished():
             executor.spin_once(timeout_sec=0.1)
+    if node.outside_work_volume is not None and rclpy.ok():
+        # run_node lets SystemExit through after destroying the node: the process exits 4.
+        raise SystemExit(node.stop_outside_work_volume())
 
 
 def main(args=None) -> int:
