@@ -12,7 +12,10 @@ same control period (0.05 s), on the same parameters (those of the scenario):
 
 A dropped tracking sample publishes nothing in the graph, so nothing downstream
 updates: the fins hold the last command, here as there, until the fin driver's
-watchdog (robcutt_sim.watchdog) finds it stale. A run is deterministic for a seed.
+watchdog (robcutt_sim.watchdog) finds it stale. A sample whose stamp is not newer than
+the last one (a frozen tracker re-delivering its last frame) is ignored, as the guidance
+node ignores it. A run is deterministic for a seed and ends with ``RunResult.end_reason``:
+'target reached', 'time limit' or 'left the work volume: ...'.
 """
 from __future__ import annotations
 
@@ -24,10 +27,12 @@ import numpy as np
 
 from robcutt_bringup.metrics import summarize
 from robcutt_bringup.scenario import Scenario
+from robcutt_common.conversions import seconds_to_ns
 from robcutt_common.fin import FinSetpoint
 from robcutt_common.spec import from_mapping
-from robcutt_control.adrc.controllers import AdrcParams, DepthADRC, HeadingADRC, SurgeADRC
 from robcutt_control.allocation.allocator import AllocationParams, FinAllocator
+from robcutt_control.sampling import max_gap_periods, periods_since, update_controller
+from robcutt_control.pid.selection import ControllerParams, make_controller
 from robcutt_guidance.helix import HelixResult, PathGeneratorParams
 from robcutt_guidance.los import GuidanceOutput, LosGuidance, LosParams
 from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
@@ -47,32 +52,52 @@ COL = {name: i for i, name in enumerate(LOG_COLUMNS)}
 
 @dataclasses.dataclass
 class ControlStack:
-    """The pure modules of the graph's nodes, one instance each."""
+    """The pure modules of the graph's nodes, one instance each.
+
+    Each channel's control law is its node's ``algorithm`` parameter (``adrc`` by
+    default, or ``pid``), chosen by the same ``make_controller`` the nodes call.
+    """
 
     guidance: LosGuidance
-    surge: SurgeADRC
-    heading: HeadingADRC
-    depth: DepthADRC
+    surge: object          # SurgeADRC or SurgePID
+    heading: object        # HeadingADRC or HeadingPID
+    depth: object          # DepthADRC or DepthPID
     allocator: FinAllocator
+    max_gap: dict                    # channel -> longest bridged gap [periods]
+    last_stamp: int | None = None    # stamp of the last update [ns]
 
     @classmethod
     def from_scenario(cls, scenario: Scenario, helix) -> 'ControlStack':
         p = scenario.algorithm_parameters
         return cls(
             guidance=LosGuidance(helix, from_mapping(LosParams, p('guidance'))),
-            surge=SurgeADRC(from_mapping(AdrcParams, p('surge_controller'))),
-            heading=HeadingADRC(from_mapping(AdrcParams, p('heading_controller'))),
-            depth=DepthADRC(from_mapping(AdrcParams, p('depth_controller'))),
+            surge=make_controller('surge', from_mapping(ControllerParams,
+                                                        p('surge_controller'))),
+            heading=make_controller('heading', from_mapping(ControllerParams,
+                                                            p('heading_controller'))),
+            depth=make_controller('depth', from_mapping(ControllerParams,
+                                                        p('depth_controller'))),
             allocator=FinAllocator(from_mapping(AllocationParams, p('fin_allocation'))),
+            max_gap={name: max_gap_periods(
+                scenario.node_settings(f'{name}_controller')['stale_timeout'],
+                scenario.parameters[f'{name}_controller']['period'])
+                for name in ('surge', 'heading', 'depth')},
         )
 
     def update(self, meas) -> tuple:
         """One control step from one tracking sample, in the graph's order."""
+        stamp = seconds_to_ns(meas.stamp)
         g = self.guidance.update(meas.x, meas.y, meas.z)
-        tau_u = self.surge.update(g.surge_speed, meas.u)
-        tau_r = self.heading.update(g.psi_d, meas.psi)
-        tau_w = self.depth.update(g.z_d, meas.z)
-        return g, (tau_u, tau_r, tau_w), self.allocator.allocate(tau_u, tau_r, tau_w)
+        efforts = []
+        for name, ctrl, reference, measurement in (
+                ('surge', self.surge, g.surge_speed, meas.u),
+                ('heading', self.heading, g.psi_d, meas.psi),
+                ('depth', self.depth, g.z_d, meas.z)):
+            periods = periods_since(stamp, self.last_stamp, ctrl.params.period,
+                                    self.max_gap[name])
+            efforts.append(update_controller(ctrl, reference, measurement, periods))
+        self.last_stamp = stamp
+        return g, tuple(efforts), self.allocator.allocate(*efforts)
 
 
 @dataclasses.dataclass
@@ -84,6 +109,7 @@ class RunResult:
     reached: bool
     wall_time_s: float
     metrics: dict
+    end_reason: str = 'time limit'   # or 'target reached', 'left the work volume: ...'
 
     @property
     def sim_time_s(self) -> float:
@@ -94,8 +120,10 @@ class RunResult:
 
     def summary(self) -> dict:
         """The JSON summary shared by ``simulate --json`` and ``bringup --json``."""
-        return summary_object(self.scenario.name, self.seed, self.helix_result,
-                              self.metrics, self.sim_time_s, self.wall_time_s)
+        out = summary_object(self.scenario.name, self.seed, self.helix_result,
+                             self.metrics, self.sim_time_s, self.wall_time_s)
+        out['outcome'] = self.end_reason
+        return out
 
 
 def helix_summary(result: HelixResult) -> dict:
@@ -121,8 +149,10 @@ def check_parameters(scenario: Scenario) -> None:
     """Build every node's parameter set once; raise ValueError naming a bad value."""
     p = scenario.algorithm_parameters
     for node, cls in (('path_generator', PathGeneratorParams), ('guidance', LosParams),
-                      ('surge_controller', AdrcParams), ('heading_controller', AdrcParams),
-                      ('depth_controller', AdrcParams), ('fin_allocation', AllocationParams),
+                      ('surge_controller', ControllerParams),
+                      ('heading_controller', ControllerParams),
+                      ('depth_controller', ControllerParams),
+                      ('fin_allocation', AllocationParams),
                       ('vehicle', VehicleParams)):
         try:
             from_mapping(cls, p(node))
@@ -169,11 +199,14 @@ def run(scenario: Scenario, seed: int | None = None,
         if meas is not None:
             row[COL['x_meas']:COL['r_meas'] + 1] = (meas.x, meas.y, meas.z, meas.psi,
                                                     meas.u, meas.v, meas.w, meas.r)
+        if meas is not None and (cmd_stamp is None or meas.stamp > cmd_stamp):
             g, efforts, cmd = stack.update(meas)
             cmd_stamp = meas.stamp
             reached = g.reached
         applied, _ = select_command(cmd, cmd_stamp, vehicle.time,
                                     vehicle.params.command_timeout, safe)
+        if vehicle.outside_work_volume is not None:
+            applied = vehicle.safe_setpoint      # what the vehicle applies from now on
         if g is not None:
             row[COL['psi_d']:COL['guidance_error'] + 1] = (g.psi_d, g.z_d, g.surge_speed,
                                                            g.path_error)
@@ -181,12 +214,13 @@ def run(scenario: Scenario, seed: int | None = None,
         row[COL['fin_left_hz']:COL['deflection'] + 1] = applied.as_tuple()
         if progress is not None and g is not None:
             progress(vehicle.time, g)
-        if reached or k == max_steps:
+        if reached or k == max_steps or vehicle.outside_work_volume is not None:
             log = log[:k + 1]
             break
         vehicle.step(applied)
+    end_reason = ('target reached' if reached else vehicle.outside_work_volume or 'time limit')
     return RunResult(scenario, seed, helix_result, log, reached, time.perf_counter() - wall0,
-                     log_metrics(helix_result.helix, log, reached, scenario))
+                     log_metrics(helix_result.helix, log, reached, scenario), end_reason)
 
 
 def log_metrics(helix, log: np.ndarray, reached: bool, scenario: Scenario) -> dict:

@@ -1,5 +1,6 @@
 # Depth ADRC, Sec. V-D (eq. (20) form on z; Table I, depth row).  Effort: heave force
-# tau_w [N], positive down (+z).  Loaded with from_mapping(AdrcParams, ros__parameters).
+# tau_w [N], positive down (+z).  Loaded with from_mapping(ControllerParams, ros__parameters)
+# (robcutt_control.pid.selection).
 # Note: with SI efforts the plant's b_z = 1/m33 = 0.02 is ~0.07 b_z0 (slow but stable).
 /**:
   ros__parameters:
@@ -12,5 +13,14 @@
     period: 0.05        # control period h_z [s]
     effort_min: -0.6    # heave force limit [N]
     effort_max: 0.6     # heave force limit [N]
+    algorithm: adrc     # control law: adrc (the set above) or pid (the pid block)
+    pid:                # PID baseline (robcutt_control.pid); same period and effort limits
+                        # triple pole at 4 rad/s (k_p 16) on z'' = b0 tau
+      kp: 171.4               # proportional gain [N/m]
+      ki: 228.6               # integral gain [N/(m s)]
+      kd: 42.86               # derivative gain, on the measurement [N s/m]
+      derivative_filter: 0.05 # time constant of the measured-rate filter [s]
+      derivative_filter_order: 2  # order n of the rate filter 1 / (T_f s + 1)^n
+      tracking_time: 0.43     # back-calculation anti-windup time constant [s]
     node:                 # node adapter (robcutt_control.nodes.controller_node)
       stale_timeout: 0.25 # inputs older than this (5 periods) give the safe output [s]

@@ -1,5 +1,6 @@
 # Heading ADRC, eq. (20) (Table I, heading row).  Effort: yaw moment tau_r [N m],
-# positive turns towards +psi.  Loaded with from_mapping(AdrcParams, ros__parameters).
+# positive turns towards +psi.  Loaded with from_mapping(ControllerParams, ros__parameters)
+# (robcutt_control.pid.selection).
 /**:
   ros__parameters:
     delta: 0.08         # TD acceleration limit delta_psi [rad/s^2]
@@ -11,5 +12,14 @@
     period: 0.05        # control period h_psi [s]
     effort_min: -0.3    # yaw moment limit [N m]
     effort_max: 0.3     # yaw moment limit [N m]
+    algorithm: adrc     # control law: adrc (the set above) or pid (the pid block)
+    pid:                # PID baseline (robcutt_control.pid); same period and effort limits
+                        # triple pole at 4 rad/s (k_p 16) on psi'' = b0 tau
+      kp: 171.4               # proportional gain [N m/rad]
+      ki: 228.6               # integral gain [N m/(rad s)]
+      kd: 42.86               # derivative gain, on the measurement [N m s/rad]
+      derivative_filter: 0.05 # time constant of the measured-rate filter [s]
+      derivative_filter_order: 2  # order n of the rate filter 1 / (T_f s + 1)^n
+      tracking_time: 0.43     # back-calculation anti-windup time constant [s]
     node:                 # node adapter (robcutt_control.nodes.controller_node)
       stale_timeout: 0.25 # inputs older than this (5 periods) give the safe output [s]

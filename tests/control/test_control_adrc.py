@@ -37,7 +37,10 @@ def test_table_one_defaults():
     ('depth_controller', DEPTH_DEFAULTS)])
 def test_config_files_hold_the_defaults(name, defaults):
     doc = yaml.safe_load((CONFIG / f'{name}.yaml').read_text())
-    assert from_mapping(AdrcParams, algorithm_parameters(ros_parameters(doc))) == defaults
+    params = algorithm_parameters(ros_parameters(doc))
+    # the algorithm choice and the PID block: tests/control/test_control_pid.py
+    params = {k: v for k, v in params.items() if k not in ('algorithm', 'pid')}
+    assert from_mapping(AdrcParams, params) == defaults
 
 
 @pytest.mark.parametrize('kwargs, match', [
@@ -212,3 +215,24 @@ def test_surge_no_windup_against_unreachable_reference():
     assert settling_time(t, u, 0.08, 0.0016) <= 10 + 25
     assert u[after].min() >= 0.08 * 0.95
     assert max(abs(s.zeta2) for s in states) <= 0.04 * 1.0 + 0.12 * 0.34 + 0.02 * 1.0
+
+
+@pytest.mark.parametrize('cls, defaults', [(SurgeADRC, SURGE_DEFAULTS),
+                                           (DepthADRC, DEPTH_DEFAULTS)], ids=['surge', 'depth'])
+def test_a_lost_sample_is_predicted_not_ignored(cls, defaults):
+    """periods=2 equals an update whose ESO ran one period on the model alone."""
+    a, b = cls(defaults), cls(defaults)
+    for k in range(20):
+        a.update(0.5, 0.01 * k)
+        b.update(0.5, 0.01 * k)
+    skipped = a.update(0.5, 0.25, periods=2)
+    b._td.update(0.5)                     # what periods=2 must do first
+    b._eso.predict(b._applied)
+    once = b.update(0.5, 0.25)
+    assert skipped == once
+    assert a.state == b.state
+    c = cls(defaults)                     # and it differs from pretending no time passed
+    for k in range(20):
+        c.update(0.5, 0.01 * k)
+    c.update(0.5, 0.25)
+    assert c.state.zeta1 != a.state.zeta1

@@ -144,12 +144,16 @@ class SurgeADRC(_AdrcBase):
         self._reference = float(measurement)
         self._initialised = True
 
-    def update(self, reference: float, measurement: float) -> float:
+    def update(self, reference: float, measurement: float, periods: int = 1) -> float:
+        """One update; ``periods`` > 1 when the samples in between were lost."""
         _check_finite('SurgeADRC', reference=reference, measurement=measurement)
         if not self._initialised:
             self.reset(measurement)
         p = self.params
         self._reference = float(reference)
+        for _ in range(periods - 1):                           # lost samples: predict
+            self._td.update(reference)
+            self._eso.predict(self._applied)
         u1, _ = self._td.update(reference)                     # TD on u_d
         z1, z2 = self._eso.update(measurement, self._applied)  # eq. (15) lines 1-3
         tau0 = p.kp * (u1 - z1)                                # eq. (15) line 4, eq. (14)
@@ -179,20 +183,24 @@ class DepthADRC(_AdrcBase):
         self._reference = float(measurement)
         self._initialised = True
 
-    def _law(self, td_reference: float, y: float) -> float:
+    def _law(self, td_reference: float, y: float, periods: int = 1) -> float:
         """Eq. (20) with the TD driven by ``td_reference`` and the ESO by ``y``."""
         p = self.params
+        for _ in range(periods - 1):                            # lost samples: predict
+            self._td.update(td_reference)
+            self._eso.predict(self._applied)
         x1, x2 = self._td.update(td_reference)                  # eq. (20) lines 1-2
         z1, z2, z3 = self._eso.update(y, self._applied)         # eq. (20) lines 3-6
         tau0 = p.kp * (x1 - z1) + p.kd * (x2 - z2)              # eq. (20) lines 7-9, (19)
         return self._saturate((tau0 - z3) / p.b0)               # eq. (20) line 10, (17)
 
-    def update(self, reference: float, measurement: float) -> float:
+    def update(self, reference: float, measurement: float, periods: int = 1) -> float:
+        """One update; ``periods`` > 1 when the samples in between were lost."""
         _check_finite(type(self).__name__, reference=reference, measurement=measurement)
         if not self._initialised:
             self.reset(measurement)
         self._reference = float(reference)
-        return self._law(reference, measurement)
+        return self._law(reference, measurement, periods)
 
     @property
     def state(self) -> ControllerStateData:
@@ -226,7 +234,8 @@ class HeadingADRC(DepthADRC):
         super().reset(self._psi_u)
         self._reference = float(measurement)
 
-    def update(self, reference: float, measurement: float) -> float:
+    def update(self, reference: float, measurement: float, periods: int = 1) -> float:
+        """One update; ``periods`` > 1 when the samples in between were lost."""
         _check_finite('HeadingADRC', reference=reference, measurement=measurement)
         if not self._initialised:
             self.reset(measurement)
@@ -239,4 +248,4 @@ class HeadingADRC(DepthADRC):
             self._td.x1 += shift
         self._reference = float(reference)
         td_reference = self._psi_u + wrap_to_pi(reference - measurement)
-        return self._law(td_reference, self._psi_u)
+        return self._law(td_reference, self._psi_u, periods)

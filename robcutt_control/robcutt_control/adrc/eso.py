@@ -15,6 +15,10 @@ Forward-Euler forms exactly as printed in the paper:
 ``tau`` is the effort that was APPLIED (after saturation) during the period that has just
 elapsed, so that the observer never integrates an effort the plant did not receive.
 The Euler error dynamics have their poles at z = 1 - w_o h, stable for w_o h < 2.
+
+``predict`` advances the observer through a period whose sample was lost, with the
+correction term left out (e = 0): the estimate keeps in step with the plant, which kept
+receiving the applied effort.
 """
 from __future__ import annotations
 
@@ -44,6 +48,10 @@ class LinearESO2:
         self.z1, self.z2 = z1, z2
         return z1, z2
 
+    def predict(self, tau_applied: float) -> None:
+        """Advance one period without a measurement (a lost sample): the model alone."""
+        self.z1 += self.h * (self.z2 + self.b0 * tau_applied)
+
 
 class LinearESO3:
     """Third-order linear ESO, eq. (20): z1 -> y, z2 -> y', z3 -> total disturbance."""
@@ -72,6 +80,12 @@ class LinearESO3:
         z3 = self.z3 - self.h * self.beta3 * e
         self.z1, self.z2, self.z3 = z1, z2, z3
         return z1, z2, z3
+
+    def predict(self, tau_applied: float) -> None:
+        """Advance one period without a measurement (a lost sample): the model alone."""
+        z1 = self.z1 + self.h * self.z2
+        self.z2 += self.h * (self.z3 + self.b0 * tau_applied)
+        self.z1 = z1
 
     def shift(self, offset: float) -> None:
         """Add ``offset`` to the position estimate (used to re-centre an unwrapped angle)."""

@@ -1,4 +1,9 @@
-"""One ADRC channel as a node: the adapter shared by the three controller executables.
+"""One control channel as a node: the adapter shared by the three controller executables.
+
+The control law is the parameter ``algorithm``: ``adrc`` (default, the ADRC of
+``robcutt_control.adrc``) or ``pid`` (the PID baseline of ``robcutt_control.pid``, gains
+under ``pid.*``). Both sets are declared (``robcutt_control.pid.selection``); a change
+of either, or of the choice, builds a new controller that starts from the next input.
 
 Inputs: ``guidance/setpoint`` (robcutt_msgs/GuidanceSetpoint) and ``odometry``
 (nav_msgs/Odometry), joined by the stamp of the pose both came from. For every joined
@@ -9,8 +14,9 @@ stamp the node runs one update of its pure controller and publishes
 * the controller's internal state, ``robcutt_msgs/ControllerState``.
 
 Freshness: an input older than ``node.stale_timeout`` (node clock) gives no effort but
-a ControllerState with ``safe`` set; when fresh input returns, the ESO and TD restart
-from the current measurement, so the effort does not jump. Non-finite inputs are
+a ControllerState with ``safe`` set; when fresh input returns, the controller restarts
+from the current measurement (ADRC: the ESO and TD, so the effort does not jump; PID:
+the integral and the rate filter are zeroed). Non-finite inputs are
 dropped with a throttled warning.
 """
 from __future__ import annotations
@@ -29,8 +35,11 @@ from robcutt_common.conversions import quaternion_to_yaw, stamp_to_ns
 from robcutt_common.ros_params import ParameterBinding, log_summary
 from robcutt_common.spec import param, validate
 from robcutt_common.stamp_join import StampJoin
-from robcutt_control.adrc.controllers import (DEPTH_DEFAULTS, HEADING_DEFAULTS, SURGE_DEFAULTS,
-                                              AdrcParams, DepthADRC, HeadingADRC, SurgeADRC)
+from robcutt_control.sampling import RESTART, max_gap_periods, periods_since, update_controller
+from robcutt_control.pid.selection import (DEPTH_CONTROLLER_DEFAULTS,
+                                           HEADING_CONTROLLER_DEFAULTS,
+                                           SURGE_CONTROLLER_DEFAULTS, ControllerParams,
+                                           make_controller)
 from robcutt_msgs.msg import ControllerState, GuidanceSetpoint
 
 
@@ -48,8 +57,8 @@ class Channel:
     """What distinguishes the surge, heading and depth nodes."""
 
     node_name: str
-    controller: type
-    defaults: AdrcParams            # the channel's row of Table I
+    controller: str                 # channel of make_controller: surge, heading, depth
+    defaults: ControllerParams      # the channel's row of Table I and its PID defaults
     msg_channel: int
     effort_topic: str
     state_topic: str
@@ -68,13 +77,13 @@ def _yaw(odom: Odometry) -> float:
     return quaternion_to_yaw(q.x, q.y, q.z, q.w)
 
 
-SURGE = Channel('surge_controller', SurgeADRC, SURGE_DEFAULTS, ControllerState.SURGE,
+SURGE = Channel('surge_controller', 'surge', SURGE_CONTROLLER_DEFAULTS, ControllerState.SURGE,
                 topics.SURGE_EFFORT, topics.SURGE_STATE, lambda s: s.surge_speed,
                 lambda o: o.twist.twist.linear.x, _set_force_x)
-HEADING = Channel('heading_controller', HeadingADRC, HEADING_DEFAULTS,
+HEADING = Channel('heading_controller', 'heading', HEADING_CONTROLLER_DEFAULTS,
                   ControllerState.HEADING, topics.HEADING_EFFORT, topics.HEADING_STATE,
                   lambda s: s.heading, _yaw, _set_torque_z)
-DEPTH = Channel('depth_controller', DepthADRC, DEPTH_DEFAULTS, ControllerState.DEPTH,
+DEPTH = Channel('depth_controller', 'depth', DEPTH_CONTROLLER_DEFAULTS, ControllerState.DEPTH,
                 topics.DEPTH_EFFORT, topics.DEPTH_STATE, lambda s: s.depth,
                 lambda o: o.pose.pose.position.z, _set_force_z)
 
@@ -83,13 +92,14 @@ class ControllerNode(Node):
     def __init__(self, channel: Channel):
         super().__init__(channel.node_name)
         self.channel = channel
-        self.params = ParameterBinding(self, AdrcParams, on_change=self._on_params,
+        self.params = ParameterBinding(self, ControllerParams, on_change=self._on_params,
                                        defaults=channel.defaults).value
         self.settings = ParameterBinding(self, ControllerNodeSettings, prefix='node.').value
         log_summary(self, f'{channel.node_name} parameters', self.params)
-        self.controller = channel.controller(self.params)
+        self.controller = make_controller(channel.controller, self.params)
         self.join = StampJoin(('setpoint', 'odometry'), self._compute, self._repeat)
         self.stale = False
+        self.last_update_stamp = None     # stamp of the last controller update [ns]
         self.last_outputs = None
         self.pub_effort = self.create_publisher(WrenchStamped, channel.effort_topic, qos.CONTROL)
         self.pub_state = self.create_publisher(ControllerState, channel.state_topic, qos.CONTROL)
@@ -101,7 +111,7 @@ class ControllerNode(Node):
     def _on_params(self, value) -> None:
         # A new controller starts from the next input.
         self.params = value
-        self.controller = self.channel.controller(self.params)
+        self.controller = make_controller(self.channel.controller, self.params)
 
     def _input(self, name: str, msg) -> None:
         self.join.add(name, stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec), msg)
@@ -130,10 +140,14 @@ class ControllerNode(Node):
             self.get_logger().warning(f'input {age * 1e-9:.3f} s old: safe output',
                                       throttle_duration_sec=1.0)
             return
+        periods = periods_since(stamp, self.last_update_stamp, self.params.period,
+                                max_gap_periods(self.settings.stale_timeout,
+                                                self.params.period))
         if self.stale:   # fresh input after stale input: restart from the measurement
-            self.controller.reset(measurement)
+            periods = RESTART
             self.stale = False
-        effort = self.controller.update(reference, measurement)
+        effort = update_controller(self.controller, reference, measurement, periods)
+        self.last_update_stamp = stamp
         s = self.controller.state
         state.td_position, state.td_rate = s.td_position, s.td_rate
         state.zeta1, state.zeta2, state.zeta3 = s.zeta1, s.zeta2, s.zeta3
