@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import PoseStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 
@@ -56,6 +56,10 @@ class GraphMonitor(Node):
         self.create_subscription(WrenchStamped, topics.WRENCH, self._on_wrench, qos.CONTROL)
         self.create_subscription(FinCommand, topics.FIN_COMMAND, self._on_command, qos.CONTROL)
         self.create_subscription(HelicalPath, topics.HELICAL_PATH, self._on_helix, qos.LATCHED)
+        # Subscribed so that the vehicle's wait for this monitor covers all its outputs.
+        self.create_subscription(PoseStamped, topics.POSE, lambda m: None, qos.CONTROL)
+        self.create_subscription(WrenchStamped, topics.APPLIED_WRENCH, lambda m: None,
+                                 qos.CONTROL)
 
     def _on_helix(self, msg: HelicalPath) -> None:
         self.helix_msg = msg

@@ -36,6 +36,7 @@ from robcutt_bringup.processes import NodeProcess, stop_all
 from robcutt_bringup.scenario import load_scenario
 from robcutt_bringup.simulate import format_summary
 from robcutt_bringup.trajectory import trajectory_columns, write_csv
+from robcutt_common import topics
 from robcutt_common.fin import FinSetpoint
 from robcutt_common.isolation import isolate_environment
 from robcutt_guidance.helix import HelixResult
@@ -111,8 +112,9 @@ def make_processes(args, scenario, seed: int, run_dir: str) -> tuple:
         if name == 'vehicle':
             settings = dict(scenario.parameters['vehicle'].get('node', {}))
             settings.update({'seed': seed, 'clock_mode': args.clock})
-            if args.record:
-                settings['wait_for_subscriber'] = 'recorder'
+            # the launcher's monitor (and the recorder) must see every step
+            settings['wait_for_subscribers'] = 'bringup_monitor' + (
+                ',recorder' if args.record else '')
             extra['node'] = settings
         params = write_params(run_dir, scenario, name, extra)
         ros_args = ['-r', f'__ns:=/{args.namespace}', '-r', f'__node:={name}',
@@ -181,6 +183,7 @@ def main(argv=None) -> int:
             started.append(p)
             _write_pids(run_dir, started)
         _wait_for_path(executor, monitor, started)
+        _wait_for_chain(executor, monitor, started)
         if recorder:
             _wait_for_recorder(executor, monitor, args.namespace, started)
         nodes[-1].start(env)
@@ -283,9 +286,14 @@ def _robcutt_nodes_on_domain(executor, monitor, wait: float = 2.5) -> list:
 
 
 def _write_pids(run_dir: str, started: list) -> None:
-    """``<run-dir>/pids.json``: node name -> process id, for operators and tests."""
-    with open(os.path.join(run_dir, 'pids.json'), 'w') as f:
+    """``<run-dir>/pids.json``: node name -> process id, for operators and tests.
+
+    Written to a temporary file and renamed, so a reader never sees half a file.
+    """
+    path = os.path.join(run_dir, 'pids.json')
+    with open(path + '.tmp', 'w') as f:
         json.dump({p.name: p.process.pid for p in started}, f)
+    os.replace(path + '.tmp', path)
 
 
 def _wait_for_recorder(executor, monitor, namespace: str, started, timeout: float = 30.0):
@@ -305,6 +313,20 @@ def _wait_for_recorder(executor, monitor, namespace: str, started, timeout: floa
             print('bringup: the recorder did not subscribe to every topic in time',
                   file=sys.stderr)
             return
+        executor.spin_once(timeout_sec=0.05)
+
+
+def _wait_for_chain(executor, monitor, started, timeout: float = 30.0) -> None:
+    """Start the vehicle only once the monitor has discovered the chain's publishers,
+    so its subscriptions are matched before the first step (it must miss nothing)."""
+    names = [monitor.resolve_topic_name(t) for t in
+             (topics.SETPOINT, topics.WRENCH, topics.FIN_COMMAND)]
+    deadline = time.monotonic() + timeout
+    while not all(monitor.count_publishers(t) for t in names):
+        if time.monotonic() > deadline or any(p.poll() is not None for p in started):
+            return
+        executor.spin_once(timeout_sec=0.05)
+    for _ in range(4):                  # let the matching settle after discovery
         executor.spin_once(timeout_sec=0.05)
 
 

@@ -7,6 +7,7 @@ launcher, which then stops them in order.
 """
 from __future__ import annotations
 
+import ctypes
 import dataclasses
 import os
 import signal
@@ -14,6 +15,13 @@ import subprocess
 import time
 
 from ament_index_python.packages import get_package_prefix
+
+
+def _terminate_with_parent() -> None:
+    """In the child: get SIGTERM if the launcher dies (even by SIGKILL), so no node is
+    left running without its supervisor (Linux prctl PR_SET_PDEATHSIG)."""
+    libc = ctypes.CDLL('libc.so.6', use_errno=True)
+    libc.prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG = 1
 
 
 def executable_path(package: str, executable: str) -> str:
@@ -39,7 +47,8 @@ class NodeProcess:
         cmd = [executable_path(self.package, self.executable), '--ros-args', *self.ros_args]
         log = open(self.log_path, 'a')   # a restart appends to the same log
         self.process = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT,
-                                        stdin=subprocess.DEVNULL, start_new_session=True)
+                                        stdin=subprocess.DEVNULL, start_new_session=True,
+                                        preexec_fn=_terminate_with_parent)
         log.close()
 
     def poll(self):

@@ -48,3 +48,28 @@ def test_killing_one_node_stops_the_launcher_non_zero_naming_it(tmp_path, victim
     for name, pid in pids.items():                  # every child is gone
         with pytest.raises(ProcessLookupError):
             os.kill(pid, 0)
+
+
+def test_nodes_do_not_outlive_a_killed_launcher(tmp_path):
+    """SIGKILL of the launcher itself: every node gets SIGTERM from the kernel and ends."""
+    run_dir = tmp_path / 'run'
+    launcher = subprocess.Popen([executable_path('robcutt_bringup', 'bringup'), '--scenario',
+                                 'paper_n1', '--clock', 'realtime', '--quiet',
+                                 '--run-dir', str(run_dir)],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    pids = _wait_for(run_dir / 'pids.json', 60)
+    time.sleep(1.0)
+    launcher.kill()
+    launcher.wait()
+    deadline = time.monotonic() + 5.0
+    alive = dict(pids)
+    while alive and time.monotonic() < deadline:
+        for name, pid in list(alive.items()):
+            try:
+                os.kill(pid, 0)
+            except ProcessLookupError:
+                del alive[name]
+        time.sleep(0.1)
+    for pid in alive.values():          # do not leave them behind if the test fails
+        os.kill(pid, signal.SIGKILL)
+    assert not alive, f'still running after the launcher died: {sorted(alive)}'
