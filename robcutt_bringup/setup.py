@@ -26,6 +26,13 @@ setup(
             'bringup = robcutt_bringup.launcher:main',
             'recorder = robcutt_bringup.recording.recorder_node:main',
             'report = robcutt_bringup.report.cli:main',
+            'bench_latency = robcutt_bringup.bench.latency:main',
+            'bench_resources = robcutt_bringup.bench.resources:main',
+            'bench_lockstep_speed = robcutt_bringup.bench.lockstep_speed:main',
+            'bench_inprocess_speed = robcutt_bringup.bench.inprocess_speed:main',
+            'bench_adrc_vs_pid = robcutt_bringup.bench.adrc_vs_pid:main',
+            'sweep = robcutt_bringup.bench.sweep:main',
+            'bench_tune_pid = robcutt_bringup.bench.tune_pid:main',
         ],
     },
 )

@@ -1,0 +1,166 @@
+"""``bench_adrc_vs_pid``: ADRC against the PID baseline, under the same seeds (issue 6, item 5).
+
+    bench_adrc_vs_pid [--scenarios paper_n1 paper_n2] [--seeds 1 2 3] [--jobs 2]
+                      [--conditions none default current mass_damping+30 ...]
+                      [--json PATH] [--time-limit S]
+
+Runs every (scenario, condition, seed) twice in-process, once with ``algorithm: adrc``
+(the default) and once with ``algorithm: pid`` on all three channels (PID gains: the
+``pid:`` blocks of config/simulated_vehicle_gains.yaml), and prints one Markdown
+table. Conditions (``vehicle.*`` overrides; the controllers are never changed):
+
+* ``none``: ``disturbances.enabled=false`` (no forces, no current; noise stays);
+* ``default``: the scenario as it is (vehicle.yaml's disturbances: biases,
+  Gauss-Markov forces, reflected waves, a 0.005 m/s wandering current);
+* ``current``: the default disturbances plus a constant 0.02 m/s current flowing
+  toward +y (``current_speed=0.02``, ``current_direction=pi/2``,
+  ``current_direction_sigma=0``): across the vehicle's initial heading (6.172 rad,
+  about +x), and across the helix's track twice a turn;
+* ``mass_damping+30`` / ``mass_damping-30``: every entry of the plant's M and D
+  (``plant.m11 ... plant.d44``) scaled by 1.3 / 0.7, default disturbances.
+
+Columns, over the seeds of a row: how many landed and reached the target; landing
+time (mean of the landed runs); max error after landing (worst seed) and RMS error
+after landing (mean); RMS of each applied effort (tau_u [N], tau_r [N m], tau_w [N],
+mean) and the summed total variation of the three efforts per second (mean), a
+measure of how busy the fins are.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+from robcutt_bringup.bench.runner import algorithm_overrides, default_jobs, run_many
+from robcutt_bringup.scenario import load_scenario
+
+ALGORITHMS = ('adrc', 'pid')
+PLANT_KEYS = ('m11', 'm22', 'm24', 'm33', 'm44', 'd11', 'd22', 'd24', 'd42', 'd33', 'd44')
+CURRENT = ('vehicle.disturbances.current_speed=0.02',
+           f'vehicle.disturbances.current_direction={math.pi / 2!r}',
+           'vehicle.disturbances.current_direction_sigma=0.0')
+
+
+def plant_scaled(scenario: str, factor: float) -> list:
+    """Overrides scaling every M and D entry of the scenario's plant by ``factor``."""
+    plant = load_scenario(scenario).parameters['vehicle']['plant']
+    return [f'vehicle.plant.{k}={plant[k] * factor!r}' for k in PLANT_KEYS]
+
+
+def condition_overrides(scenario: str, condition: str) -> list:
+    if condition == 'none':
+        return ['vehicle.disturbances.enabled=false']
+    if condition == 'default':
+        return []
+    if condition == 'current':
+        return list(CURRENT)
+    if condition.startswith('mass_damping'):
+        pct = float(condition[len('mass_damping'):])
+        return plant_scaled(scenario, 1.0 + pct / 100.0)
+    raise ValueError(f'condition {condition!r}: one of {list(CONDITIONS)}')
+
+
+CONDITIONS = ('none', 'default', 'current', 'mass_damping+30', 'mass_damping-30')
+
+
+def _mean(values):
+    values = [v for v in values if v is not None]
+    return sum(values) / len(values) if values else None
+
+
+def _max(values):
+    values = [v for v in values if v is not None]
+    return max(values) if values else None
+
+
+def aggregate(runs: list) -> dict:
+    """The table row of the runs of one (scenario, condition, algorithm)."""
+    n = len(runs)
+    return {
+        'runs': n,
+        'landed': sum(bool(r['landed']) for r in runs),
+        'reached': sum(bool(r['reached']) for r in runs),
+        'landing_time_s': _mean([r['landing_time_s'] for r in runs]),
+        'max_error_after_landing_m': _max([r['max_error_after_landing_m'] for r in runs]),
+        'rms_error_after_landing_m': _mean([r['rms_error_after_landing_m'] for r in runs]),
+        'surge_force_N_rms': _mean([r['surge_force_N_rms'] for r in runs]),
+        'yaw_moment_Nm_rms': _mean([r['yaw_moment_Nm_rms'] for r in runs]),
+        'heave_force_N_rms': _mean([r['heave_force_N_rms'] for r in runs]),
+        'effort_tv_per_s': _mean([r['surge_force_N_tv_per_s'] + r['yaw_moment_Nm_tv_per_s']
+                                  + r['heave_force_N_tv_per_s'] for r in runs]),
+    }
+
+
+def _fmt(v, spec: str) -> str:
+    return 'n/a' if v is None else format(v, spec)
+
+
+def markdown_table(rows: list) -> str:
+    head = ('| scenario | condition | law | landed | reached | landing time [s] | '
+            'max err after landing [m] | RMS err after landing [m] | RMS tau_u [N] | '
+            'RMS tau_r [N m] | RMS tau_w [N] | effort TV [1/s] |')
+    lines = [head, '|' + '---|' * (head.count('|') - 1)]
+    for (scenario, condition, algorithm), a in rows:
+        lines.append(
+            f"| {scenario} | {condition} | {algorithm.upper()} | {a['landed']}/{a['runs']} | "
+            f"{a['reached']}/{a['runs']} | {_fmt(a['landing_time_s'], '.1f')} | "
+            f"{_fmt(a['max_error_after_landing_m'], '.3f')} | "
+            f"{_fmt(a['rms_error_after_landing_m'], '.3f')} | "
+            f"{_fmt(a['surge_force_N_rms'], '.3f')} | {_fmt(a['yaw_moment_Nm_rms'], '.3f')} | "
+            f"{_fmt(a['heave_force_N_rms'], '.3f')} | {_fmt(a['effort_tv_per_s'], '.2f')} |")
+    return '\n'.join(lines)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog='bench_adrc_vs_pid',
+                                     description=__doc__.splitlines()[0])
+    parser.add_argument('--scenarios', nargs='+', default=['paper_n1', 'paper_n2'])
+    parser.add_argument('--seeds', nargs='+', type=int, default=[1, 2, 3])
+    parser.add_argument('--conditions', nargs='+', default=list(CONDITIONS),
+                        choices=CONDITIONS)
+    parser.add_argument('--jobs', type=int, default=default_jobs(),
+                        help='worker processes (default: 2, or the cores if fewer)')
+    parser.add_argument('--time-limit', type=float, default=None, metavar='S',
+                        help="simulated-time limit [s] (default: the scenario's)")
+    parser.add_argument('--json', metavar='PATH', help='also write every run and row here')
+    return parser
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    keys, cases = [], []
+    try:
+        for scenario in args.scenarios:
+            for condition in args.conditions:
+                extra = condition_overrides(scenario, condition)
+                for algorithm in ALGORITHMS:
+                    for seed in args.seeds:
+                        keys.append((scenario, condition, algorithm))
+                        cases.append((scenario, seed,
+                                      tuple(algorithm_overrides(algorithm) + extra),
+                                      args.time_limit))
+    except ValueError as exc:
+        print(f'bench_adrc_vs_pid: {exc}', file=sys.stderr)
+        return 2
+    wall0 = time.perf_counter()
+    results = run_many(cases, args.jobs)
+    wall = time.perf_counter() - wall0
+    grouped: dict = {}
+    for key, result in zip(keys, results):
+        grouped.setdefault(key, []).append(result)
+    rows = [(key, aggregate(runs)) for key, runs in grouped.items()]
+    print(markdown_table(rows))
+    print(f'\n{len(cases)} runs (seeds {args.seeds}) in {wall:.0f} s wall on {args.jobs} '
+          f'processes; in-process, default tracking noise in every condition.')
+    if args.json:
+        with open(args.json, 'w') as f:
+            json.dump({'rows': [{'scenario': k[0], 'condition': k[1], 'algorithm': k[2], **a}
+                                for k, a in rows],
+                       'runs': results, 'wall_time_s': wall}, f, indent=1)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,74 @@
+"""``ros2 run robcutt_bringup bench_lockstep_speed``: lockstep speed through the ROS graph.
+
+    bench_lockstep_speed [--scenario paper_n2] [--executor events|single] [--json]
+
+Runs ``bringup --scenario paper_n2 --clock lockstep --json`` once (every node its own
+process, the vehicle stepping when the fin command for the current pose arrived) and
+prints how many times faster than real time it went: ``sim_time_s / wall_time_s`` from
+the launcher's summary (wall time includes start-up and shutdown of the nodes), the
+wall time per control step, and the CPU seconds all processes used per step. Target:
+>= 20x. ``--executor`` sets the nodes' executor (``ROBCUTT_EXECUTOR``) for an A/B run.
+Compare with ``bench_inprocess_speed`` (the same closed loop without ROS).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import sys
+import time
+
+from robcutt_bringup.bench.resources import Launch, machine, machine_line
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog='bench_lockstep_speed',
+                                     description=__doc__.splitlines()[0])
+    parser.add_argument('--scenario', default='paper_n2')
+    parser.add_argument('--executor', choices=('events', 'single'), default=None,
+                        help="nodes' executor (default: robcutt_common.node_main's)")
+    parser.add_argument('--json', action='store_true', help='also print the figures as JSON')
+    return parser
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.executor:
+        os.environ['ROBCUTT_EXECUTOR'] = args.executor
+    print(machine_line())
+    launch = Launch(['--scenario', args.scenario, '--clock', 'lockstep'])
+    print(f'command: {" ".join(launch.cmd)}'
+          f'{"  (ROBCUTT_EXECUTOR=" + args.executor + ")" if args.executor else ""}',
+          flush=True)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    launch.start()
+    summary = launch.wait()
+    total_wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if summary is None:
+        print(f'bench_lockstep_speed: no summary from bringup:\n{launch.stderr}',
+              file=sys.stderr)
+        return 1
+    sim, wall = summary['sim_time_s'], summary['wall_time_s']
+    steps = round(sim / 0.05)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    out = {'machine': machine(), 'executor': args.executor or 'default',
+           'scenario': args.scenario, 'outcome': summary.get('outcome'),
+           'sim_time_s': sim, 'wall_time_s': wall, 'times_real_time': sim / wall,
+           'steps': steps, 'wall_ms_per_step': 1e3 * wall / steps,
+           'cpu_s_all_processes': cpu, 'cpu_ms_per_step': 1e3 * cpu / steps,
+           'command_wall_s': total_wall}
+    print(f"{args.scenario} lockstep through the graph: {sim:.1f} s simulated in {wall:.1f} s "
+          f"wall = {sim / wall:.1f}x real time ({out['outcome']})")
+    print(f"  {steps} steps: {out['wall_ms_per_step']:.2f} ms wall and "
+          f"{out['cpu_ms_per_step']:.2f} ms CPU (all processes, both cores) per step")
+    print(f"  target >= 20x: {'met' if sim / wall >= 20 else 'MISSED'}")
+    if args.json:
+        print(json.dumps(out, indent=2))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,193 @@
+"""``sweep``: one scenario over many seeds and parameter draws, in-process, in parallel.
+
+    sweep --scenario paper_n1 --runs 200 --jobs 2 [--first-seed 1] [--draw-seed 0]
+          [--draw NODE.PARAM=uniform(LO,HI) | normal(MU,SIGMA) | choice(A,B,...) ...]
+          [--set NODE.PARAM=VALUE ...] [--time-limit S] [--json PATH]
+
+Run i (0-based) uses seed ``first_seed + i`` and, for every ``--draw`` in the order
+given, one value from ``numpy.random.default_rng([draw_seed, i])``: the draws of a
+run depend only on (draw_seed, i), so a run can be repeated alone. ``--set`` applies
+to every run. The metrics of every run are those of ``bench.runner.run_case``; the
+table gives, for each, the number of runs with a value (a run that never lands has
+no landing time nor error after landing), median, 95th percentile (linear
+interpolation, ``numpy.percentile``) and worst (the largest; for ``landed`` and
+``reached``: the count of true). ``--json`` writes every run and the statistics.
+
+Size: one paper_n1 run is about 3 s of one core (paper_n2 about 6 s), so 200 paper_n1
+runs take about 5 minutes on 2 cores; the runs are independent, so the time falls
+with the number of cores.
+
+On a cluster. The per-run function ``robcutt_bringup.bench.runner.run_case(scenario,
+seed, overrides, time_limit) -> dict`` is pure: it reads only the installed
+scenario and config files and its arguments, and returns a JSON-ready dict. Any
+engine that maps a function over arguments runs the same sweep; :func:`plan` builds
+the argument list and :func:`statistics` reduces the results, so only the map
+changes. With Ray (every node with this workspace installed and sourced)::
+
+    import ray
+    from robcutt_bringup.bench import runner, sweep
+    ray.init(address='auto')
+    remote = ray.remote(num_cpus=1)(runner.run_case)
+    cases = sweep.plan('paper_n1', 2000, draws, first_seed=1, draw_seed=0)
+    results = ray.get([remote.remote(*c) for c in cases])
+    print(sweep.format_table(sweep.statistics(results)))
+
+With Dask (``dask.distributed``)::
+
+    import dask.bag as db
+    from dask.distributed import Client
+    client = Client('scheduler:8786')
+    results = db.from_sequence(cases, npartitions=200).starmap(runner.run_case).compute()
+
+(or ``client.map(runner.run_case, *zip(*cases))`` then ``client.gather``). Neither is a
+dependency of this package, and this command builds no scheduler of its own.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+import time
+
+import numpy as np
+import yaml
+
+from robcutt_bringup.bench.runner import default_jobs, run_many
+from robcutt_bringup.scenario import parse_override
+
+# Metrics summarised (keys of run_case's dict); landed and reached are counted.
+METRICS = ('landing_time_s', 'max_error_after_landing_m', 'rms_error_after_landing_m',
+           'final_distance_m', 'surge_force_N_rms', 'yaw_moment_Nm_rms', 'heave_force_N_rms',
+           'surge_force_N_tv_per_s', 'yaw_moment_Nm_tv_per_s', 'heave_force_N_tv_per_s',
+           'wall_time_s')
+COUNTS = ('landed', 'reached')
+_DRAW = re.compile(r'^\s*([A-Za-z_][\w.]*)\s*=\s*(uniform|normal|choice)\s*\((.*)\)\s*$')
+
+
+class Draw:
+    """One ``NODE.PARAM=dist(args)`` draw specification."""
+
+    def __init__(self, text: str):
+        m = _DRAW.match(text)
+        if not m:
+            raise ValueError(f'draw {text!r}: expected NODE.PARAM=uniform(LO,HI), '
+                             'normal(MU,SIGMA) or choice(A,B,...)')
+        self.name, self.dist = m.group(1), m.group(2)
+        self.args = [yaml.safe_load(a) for a in m.group(3).split(',') if a.strip()]
+        parse_override(f'{self.name}=0')          # the node must exist
+        numeric = all(isinstance(a, (int, float)) and not isinstance(a, bool)
+                      for a in self.args)
+        if self.dist in ('uniform', 'normal') and (len(self.args) != 2 or not numeric):
+            raise ValueError(f'draw {text!r}: {self.dist} takes two numbers')
+        if self.dist == 'uniform' and not self.args[0] <= self.args[1]:
+            raise ValueError(f'draw {text!r}: uniform(LO, HI) needs LO <= HI')
+        if self.dist == 'normal' and not self.args[1] >= 0:
+            raise ValueError(f'draw {text!r}: normal(MU, SIGMA) needs SIGMA >= 0')
+        if self.dist == 'choice' and not self.args:
+            raise ValueError(f'draw {text!r}: choice needs at least one value')
+
+    def sample(self, rng: np.random.Generator):
+        if self.dist == 'uniform':
+            return float(rng.uniform(*self.args))
+        if self.dist == 'normal':
+            return float(rng.normal(*self.args))
+        return self.args[int(rng.integers(len(self.args)))]
+
+    def override(self, value) -> str:
+        return f'{self.name}={value!r}' if isinstance(value, float) else \
+            f'{self.name}={json.dumps(value)}'
+
+
+def plan(scenario: str, runs: int, draws: list, fixed: list | tuple = (),
+         first_seed: int = 1, draw_seed: int = 0, time_limit: float | None = None) -> list:
+    """The argument tuples of ``run_case`` for the whole sweep (deterministic)."""
+    cases = []
+    for i in range(runs):
+        rng = np.random.default_rng([draw_seed, i])
+        drawn = [d.override(d.sample(rng)) for d in draws]
+        cases.append((scenario, first_seed + i, tuple(list(fixed) + drawn), time_limit))
+    return cases
+
+
+def statistics(results: list) -> dict:
+    """Per metric: n (runs with a value), median, p95, worst (max); counts of COUNTS."""
+    out = {}
+    for key in COUNTS:
+        out[key] = {'n': len(results), 'true': sum(bool(r[key]) for r in results)}
+    for key in METRICS:
+        values = np.array([r[key] for r in results if r.get(key) is not None], dtype=float)
+        if values.size == 0:
+            out[key] = {'n': 0, 'median': None, 'p95': None, 'worst': None}
+        else:
+            out[key] = {'n': int(values.size), 'median': float(np.median(values)),
+                        'p95': float(np.percentile(values, 95)),
+                        'worst': float(values.max())}
+    return out
+
+
+def format_table(stats: dict) -> str:
+    lines = ['| metric | n | median | p95 | worst |', '|---|---|---|---|---|']
+    for key in COUNTS:
+        s = stats[key]
+        lines.append(f"| {key} | {s['n']} | | | {s['true']} of {s['n']} |")
+    for key in METRICS:
+        s = stats[key]
+        cells = ['n/a' if s[k] is None else f'{s[k]:.4f}' for k in ('median', 'p95', 'worst')]
+        lines.append(f"| {key} | {s['n']} | " + ' | '.join(cells) + ' |')
+    return '\n'.join(lines)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog='sweep', description=__doc__.splitlines()[0])
+    parser.add_argument('--scenario', default='paper_n1')
+    parser.add_argument('--runs', type=int, default=200)
+    parser.add_argument('--jobs', type=int, default=default_jobs(),
+                        help='worker processes (default: 2, or the cores if fewer)')
+    parser.add_argument('--first-seed', type=int, default=1)
+    parser.add_argument('--draw-seed', type=int, default=0)
+    parser.add_argument('--draw', dest='draws', action='append', default=[],
+                        metavar='NODE.PARAM=DIST(ARGS)', help='parameter draw (repeatable)')
+    parser.add_argument('--set', dest='overrides', action='append', default=[],
+                        metavar='NODE.PARAM=VALUE', help='fixed override (repeatable)')
+    parser.add_argument('--time-limit', type=float, default=None, metavar='S')
+    parser.add_argument('--json', metavar='PATH', help='write every run and the statistics')
+    return parser
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        if args.runs < 1:
+            raise ValueError(f'--runs {args.runs}: must be >= 1')
+        draws = [Draw(d) for d in args.draws]
+        cases = plan(args.scenario, args.runs, draws, args.overrides, args.first_seed,
+                     args.draw_seed, args.time_limit)
+        # fail fast on a bad parameter, before starting the pool
+        from robcutt_bringup.closed_loop import check_parameters
+        from robcutt_bringup.scenario import load_scenario
+        check_parameters(load_scenario(args.scenario, list(cases[0][2])))
+    except ValueError as exc:
+        print(f'sweep: {exc}', file=sys.stderr)
+        return 2
+    wall0 = time.perf_counter()
+    results = run_many(cases, args.jobs)
+    wall = time.perf_counter() - wall0
+    stats = statistics(results)
+    print(f'sweep {args.scenario}: {args.runs} runs, seeds {args.first_seed}-'
+          f'{args.first_seed + args.runs - 1}, draws {args.draws or "none"}, '
+          f'fixed {args.overrides or "none"}')
+    print(format_table(stats))
+    print(f'\n{args.runs} runs in {wall:.0f} s wall on {args.jobs} processes '
+          f'({wall / args.runs:.2f} s per run)')
+    if args.json:
+        with open(args.json, 'w') as f:
+            json.dump({'scenario': args.scenario, 'draws': args.draws,
+                       'overrides': args.overrides, 'first_seed': args.first_seed,
+                       'draw_seed': args.draw_seed, 'stats': stats, 'runs': results,
+                       'wall_time_s': wall}, f, indent=1)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
