@@ -211,8 +211,10 @@ def main(argv=None) -> int:
                 break
             if monitor.reached_stamp is not None:
                 outcome = 'target reached'
+                _await_command(executor, monitor, monitor.reached_stamp)
                 break
             if monitor.sim_time() >= scenario.time_limit:
+                _await_command(executor, monitor, max(monitor.truth))
                 break
             if time.monotonic() - last_progress >= PROGRESS_PERIOD:
                 last_progress = time.monotonic()
@@ -266,11 +268,12 @@ def main(argv=None) -> int:
     return 0 if outcome == 'target reached' else 3
 
 
-def _robcutt_nodes_on_domain(executor, monitor, wait: float = 2.5) -> list:
+def _robcutt_nodes_on_domain(executor, monitor, wait: float = 3.5) -> list:
     """Names of robcutt nodes already on this domain.
 
-    A new participant takes up to ~1.7 s (measured with Fast DDS on localhost) to
-    discover the existing ones, hence ``wait``; it ends early once one is found.
+    A new participant took ~1.7 s on an idle machine to discover an existing one (Fast
+    DDS on localhost); an existing participant announces itself at least every 3 s, so
+    ``wait`` covers one announcement period. It ends early once one is found.
     """
     own = {name for name, _, _ in NODES} | {'recorder', 'bringup_monitor'}
 
@@ -283,6 +286,16 @@ def _robcutt_nodes_on_domain(executor, monitor, wait: float = 2.5) -> list:
     while time.monotonic() < deadline and not found():
         executor.spin_once(timeout_sec=0.05)
     return found()
+
+
+def _await_command(executor, monitor, stamp: int, timeout: float = 1.0) -> None:
+    """Before stopping: let the fin command of the last step reach the monitor, so the
+    summary's last row holds it (as the in-process run's does). A dropped pose has none."""
+    start = time.monotonic()
+    while stamp not in monitor.commands and time.monotonic() - start < timeout:
+        if stamp not in monitor.measured and time.monotonic() - start > 0.3:
+            return                        # the pose of that step was dropped
+        executor.spin_once(timeout_sec=0.01)
 
 
 def _write_pids(run_dir: str, started: list) -> None:
