@@ -34,7 +34,7 @@ from robcutt_bringup.closed_loop import COL, check_parameters, log_metrics, summ
 from robcutt_bringup.graph_monitor import GraphMonitor
 from robcutt_bringup.processes import NodeProcess, stop_all
 from robcutt_bringup.scenario import load_scenario
-from robcutt_bringup.simulate import format_summary
+from robcutt_bringup.simulate import add_run_arguments, format_summary
 from robcutt_bringup.trajectory import trajectory_columns, write_csv
 from robcutt_common import topics
 from robcutt_common.fin import FinSetpoint
@@ -57,17 +57,10 @@ PROGRESS_PERIOD = 10.0    # [s] of wall time between progress lines
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog='bringup', description=__doc__.splitlines()[0])
-    parser.add_argument('--scenario', default='paper_n1', help='scenario name or YAML path')
+    add_run_arguments(parser)
     parser.add_argument('--clock', choices=('realtime', 'lockstep'), default='lockstep',
                         help='lockstep: sim time, deterministic, as fast as the graph allows')
     parser.add_argument('--record', metavar='PATH', help='record an MCAP bag folder here')
-    parser.add_argument('--seed', type=int, default=None)
-    parser.add_argument('--set', dest='overrides', action='append', default=[],
-                        metavar='NODE.PARAM=VALUE', help='override one parameter (repeatable)')
-    parser.add_argument('--time-limit', type=float, default=None, metavar='S',
-                        help='simulated-time limit [s] (default: the scenario\'s)')
-    parser.add_argument('--json', action='store_true', help='print the summary as JSON')
-    parser.add_argument('--trajectory', metavar='PATH', help='write the per-step CSV here')
     parser.add_argument('--namespace', default='robcutt', help='namespace of the nodes')
     parser.add_argument('--run-dir', help='folder for parameter files and node logs')
     parser.add_argument('--domain-id', type=int, default=None,

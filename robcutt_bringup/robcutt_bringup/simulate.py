@@ -16,16 +16,21 @@ from robcutt_bringup.trajectory import trajectory_columns, write_csv
 
 def build_parser(prog: str = 'simulate') -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    add_run_arguments(parser)
+    return parser
+
+
+def add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options ``simulate`` and ``bringup`` share: the same run, the same outputs."""
     parser.add_argument('--scenario', default='paper_n1',
                         help='scenario name (paper_n1, paper_n2, ...) or YAML path')
     parser.add_argument('--seed', type=int, default=None, help="overrides the scenario's seed")
     parser.add_argument('--set', dest='overrides', action='append', default=[],
                         metavar='NODE.PARAM=VALUE', help='override one parameter (repeatable)')
     parser.add_argument('--time-limit', type=float, default=None, metavar='S',
-                        help='simulated-time limit [s]')
+                        help="simulated-time limit [s] (default: the scenario's)")
     parser.add_argument('--json', action='store_true', help='print the summary as JSON')
     parser.add_argument('--trajectory', metavar='PATH', help='write the per-step CSV here')
-    return parser
 
 
 def format_summary(summary: dict) -> str:

@@ -125,6 +125,14 @@ class _AdrcBase:
     def initialised(self) -> bool:
         return self._initialised
 
+    def reset(self, measurement: float) -> None:
+        """ESO and TD start at the measured output; rates, disturbance, effort 0."""
+        self._eso.reset(measurement)
+        self._td.reset(measurement, 0.0)
+        self._applied = self._raw = 0.0
+        self._reference = float(measurement)
+        self._initialised = True
+
 
 class SurgeADRC(_AdrcBase):
     """Surge speed ADRC, eqs. (12)-(15), with a TD on u_d (Table I delta_u, h_u0).
@@ -135,14 +143,6 @@ class SurgeADRC(_AdrcBase):
     def __init__(self, params: AdrcParams = SURGE_DEFAULTS):
         super().__init__(params)
         self._eso = LinearESO2(params.omega_o, params.b0, params.period)
-
-    def reset(self, measurement: float) -> None:
-        """ESO and TD start at the measured speed; rates, disturbance, effort 0."""
-        self._eso.reset(measurement)
-        self._td.reset(measurement, 0.0)
-        self._applied = self._raw = 0.0
-        self._reference = float(measurement)
-        self._initialised = True
 
     def update(self, reference: float, measurement: float, periods: int = 1) -> float:
         """One update; ``periods`` > 1 when the samples in between were lost."""
@@ -174,14 +174,6 @@ class DepthADRC(_AdrcBase):
     def __init__(self, params: AdrcParams = DEPTH_DEFAULTS):
         super().__init__(params)
         self._eso = LinearESO3(params.omega_o, params.b0, params.period)
-
-    def reset(self, measurement: float) -> None:
-        """ESO and TD start at the measured output; rates, disturbance, effort 0."""
-        self._eso.reset(measurement)
-        self._td.reset(measurement, 0.0)
-        self._applied = self._raw = 0.0
-        self._reference = float(measurement)
-        self._initialised = True
 
     def _law(self, td_reference: float, y: float, periods: int = 1) -> float:
         """Eq. (20) with the TD driven by ``td_reference`` and the ESO by ``y``."""
