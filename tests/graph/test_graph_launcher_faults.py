@@ -62,12 +62,15 @@ def test_sigint_mid_run_stops_every_child_within_2_s_and_the_bag_is_valid(tmp_pa
     with AnyReader([bag]) as reader:                     # a third-party reader opens it
         counts = {c.topic: c.msgcount for c in reader.connections}
 
-        def stamps(suffix):
+        def stamps(suffix, keep=lambda m: True):
             conns = [c for c in reader.connections if c.topic == f'/robcutt/{suffix}']
             return sorted({(m.header.stamp.sec, m.header.stamp.nanosec) for m in
                            (reader.deserialize(raw, c.msgtype)
-                            for c, _, raw in reader.messages(conns))})
-        commands, poses = stamps('fin_command'), stamps('pose')
+                            for c, _, raw in reader.messages(conns)) if keep(m)})
+        # Commands computed from a pose carry its stamp; the allocation's watchdog, which
+        # makes the fins safe once the vehicle has stopped, stamps its command with the time.
+        commands = stamps('fin_command', lambda m: m.mode == m.MODE_TRACKING)
+        poses = stamps('pose')
     assert len(commands) >= 40                         # several seconds at 20 Hz
     # nothing lost up to the stop: every pose between the first and the last fin command
     # has its fin command in the bag, and no command lacks its pose
