@@ -8,6 +8,7 @@ same control period (0.05 s), on the same parameters (those of the scenario):
     LosGuidance.update()                   -> psi_d, z_d, u_d (Algorithm 2)
     SurgeADRC / HeadingADRC / DepthADRC    -> tau_u, tau_r, tau_w (eqs. 15, 20)
     FinAllocator.allocate()                -> fin wave parameters (Sec. III-B)
+    FinRateLimiter.limit()                 -> at most the fins' rates per period
     vehicle.step()                         -> one period of eq. 1 with the fin driver
 
 A dropped tracking sample publishes nothing in the graph, so nothing downstream
@@ -31,6 +32,7 @@ from robcutt_common.conversions import seconds_to_ns
 from robcutt_common.fin import FinSetpoint
 from robcutt_common.spec import from_mapping
 from robcutt_control.allocation.allocator import AllocationParams, FinAllocator
+from robcutt_control.allocation.rate_limit import FinRateLimiter
 from robcutt_control.sampling import max_gap_periods, periods_since, update_controller
 from robcutt_control.pid.selection import ControllerParams, make_controller
 from robcutt_guidance.helix import HelixResult, PathGeneratorParams
@@ -63,12 +65,14 @@ class ControlStack:
     heading: object        # HeadingADRC or HeadingPID
     depth: object          # DepthADRC or DepthPID
     allocator: FinAllocator
+    limiter: FinRateLimiter
     max_gap: dict                    # channel -> longest bridged gap [periods]
     last_stamp: int | None = None    # stamp of the last update [ns]
 
     @classmethod
     def from_scenario(cls, scenario: Scenario, helix) -> 'ControlStack':
         p = scenario.algorithm_parameters
+        allocation = from_mapping(AllocationParams, p('fin_allocation'))
         return cls(
             guidance=LosGuidance(helix, from_mapping(LosParams, p('guidance'))),
             surge=make_controller('surge', from_mapping(ControllerParams,
@@ -77,7 +81,8 @@ class ControlStack:
                                                             p('heading_controller'))),
             depth=make_controller('depth', from_mapping(ControllerParams,
                                                         p('depth_controller'))),
-            allocator=FinAllocator(from_mapping(AllocationParams, p('fin_allocation'))),
+            allocator=FinAllocator(allocation),
+            limiter=FinRateLimiter(allocation),
             max_gap={name: max_gap_periods(
                 scenario.node_settings(f'{name}_controller')['stale_timeout'],
                 scenario.parameters[f'{name}_controller']['period'])
@@ -97,7 +102,7 @@ class ControlStack:
                                     self.max_gap[name])
             efforts.append(update_controller(ctrl, reference, measurement, periods))
         self.last_stamp = stamp
-        return g, tuple(efforts), self.allocator.allocate(*efforts)
+        return g, tuple(efforts), self.limiter.limit(self.allocator.allocate(*efforts), stamp)
 
 
 @dataclasses.dataclass

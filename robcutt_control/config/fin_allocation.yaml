@@ -20,6 +20,9 @@
     heave_efficiency: 0.7      # design model kappa_z
     cruise_frequency: 0.75     # cruise frequency, first frequency term [Hz]
     cruise_speed: 0.074        # cruise speed at cruise_frequency [m/s]
+    freq_rate_max: 2.0         # rate limit of each frequency command, = the fin driver's [Hz/s]
+    deflection_rate_max: 1.0471975511965976  # 60 deg/s, = the fin driver's slew limit [rad/s]
+    period: 0.05               # control period: one command moves <= one period of the rates [s]
     surge_priority: 0.5        # surge demand fraction yielded to yaw/heave (principle 3)
     node:                      # node adapter (robcutt_control.nodes.fin_allocation_node)
       stale_timeout: 0.25      # efforts older than this (5 periods) give the safe command [s]

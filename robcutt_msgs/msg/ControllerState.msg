@@ -1,5 +1,5 @@
-# Internal state of one ADRC controller (paper eqs. 15 and 20), published with its
-# effort. One type serves the surge, heading and depth controllers; the fields are in
+# Internal state of one controller (ADRC, paper eqs. 15 and 20; or the PID baseline),
+# published with its effort. One type serves the surge, heading and depth controllers; the fields are in
 # the units of that controller's channel:
 #
 #   channel   reference / zeta1   td_rate / zeta2   zeta3           effort
@@ -8,6 +8,10 @@
 #   DEPTH     z [m, down]         w [m/s]           f_z [m/s^2]      tau_w [N]
 #
 # For SURGE, zeta2 is the estimate of the total disturbance f_u [m/s^2].
+#
+# With the PID baseline (parameter algorithm: pid) the same fields carry: td_position =
+# the reference as given, td_rate = the filtered measured rate, and zeta1 / zeta2 / zeta3
+# = the P / I / D terms of this update, in effort units (N or N m).
 # header.stamp is the stamp of the pose that caused this update.
 std_msgs/Header header
 

@@ -29,7 +29,21 @@ class FinSetpoint:
     def as_tuple(self) -> tuple:
         return dataclasses.astuple(self)
 
+    def slewed_toward(self, target: 'FinSetpoint', freq_step: float,
+                      deflection_step: float) -> 'FinSetpoint':
+        """``target`` with F_L, F_R and theta_B moved from this setpoint by at most
+        ``freq_step`` [Hz] and ``deflection_step`` [rad]; A and phi are the target's."""
+        return FinSetpoint(slew(self.freq_left, target.freq_left, freq_step),
+                           slew(self.freq_right, target.freq_right, freq_step),
+                           target.amplitude, target.phase,
+                           slew(self.deflection, target.deflection, deflection_step))
+
     @classmethod
     def safe(cls, amplitude: float, phase: float) -> 'FinSetpoint':
         """The safe command: fins at rest (zero frequency), neutral deflection."""
         return cls(0.0, 0.0, amplitude, phase, 0.0)
+
+
+def slew(current: float, target: float, max_step: float) -> float:
+    """``current`` moved toward ``target`` by at most ``max_step`` (>= 0)."""
+    return current + min(max(target - current, -max_step), max_step)

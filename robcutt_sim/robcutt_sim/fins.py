@@ -126,10 +126,6 @@ def body_forces(thrust_left, thrust_right, deflection, params: FinParams) -> np.
                      params.thrust_arm * (thrust_left - thrust_right)])
 
 
-def _toward(current: float, target: float, max_step: float) -> float:
-    return current + min(max(target - current, -max_step), max_step)
-
-
 class FinDriver:
     """The fins as actuators: limits, rate limits and thrust lag.
 
@@ -162,17 +158,15 @@ class FinDriver:
         return self._thrust.copy()
 
     def _limit(self, sp: FinSetpoint, dt: float) -> FinSetpoint:
-        p, a = self.params, self._applied
-        fmax = p.freq_max
-        df = p.freq_rate_max * dt
-        fl = _toward(a.freq_left, min(max(sp.freq_left, -fmax), fmax), df)
-        fr = _toward(a.freq_right, min(max(sp.freq_right, -fmax), fmax), df)
-        amp = min(max(sp.amplitude, p.amplitude_min), p.amplitude_max)
-        phase = min(max(sp.phase, p.phase_min), p.phase_max)
-        dmax = p.deflection_max
-        defl = _toward(a.deflection, min(max(sp.deflection, -dmax), dmax),
-                       p.deflection_rate_max * dt)
-        return FinSetpoint(fl, fr, amp, phase, defl)
+        p = self.params
+        fmax, dmax = p.freq_max, p.deflection_max
+        clipped = FinSetpoint(min(max(sp.freq_left, -fmax), fmax),
+                              min(max(sp.freq_right, -fmax), fmax),
+                              min(max(sp.amplitude, p.amplitude_min), p.amplitude_max),
+                              min(max(sp.phase, p.phase_min), p.phase_max),
+                              min(max(sp.deflection, -dmax), dmax))
+        return self._applied.slewed_toward(clipped, p.freq_rate_max * dt,
+                                           p.deflection_rate_max * dt)
 
     def step(self, setpoint: FinSetpoint, u: float, dt: float) -> np.ndarray:
         """Advance ``dt`` [s] holding ``setpoint``; ``u`` [m/s] is the surge speed through

@@ -45,6 +45,20 @@ def test_lands_follows_within_the_paper_bound_and_reaches_the_target(runs, name,
     assert m['landing_time_s'] < 120.0
 
 
+def test_the_fin_command_never_steps_beyond_the_fins_rate_limits(runs):
+    """The allocation's demand steps by up to 2 Hz a period; the command is limited to the
+    fin driver's 2 Hz/s and 60 deg/s (robcutt_control.allocation.rate_limit)."""
+    r = runs('paper_n1', 2)
+    fresh = ~np.isnan(r.column('x_meas'))
+    one_period = fresh[1:] & fresh[:-1]        # a command in both rows, 0.05 s apart
+    assert one_period.mean() > 0.95
+    for name, limit in (('fin_left_hz', 2.0 * 0.05), ('fin_right_hz', 2.0 * 0.05),
+                        ('deflection', np.radians(60.0) * 0.05)):
+        steps = np.abs(np.diff(r.column(name)))[one_period]
+        assert steps.max() <= limit + 1e-12, name
+        assert steps.max() > 0.9 * limit, name          # the limit is reached, not idle
+
+
 def test_the_helix_is_the_paper_s(runs):
     h = runs('paper_n2', 2).helix_result.helix
     np.testing.assert_allclose(h.axis, (2.3, 2.0))

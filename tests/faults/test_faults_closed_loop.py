@@ -6,7 +6,7 @@ Bounds asserted, measured first with e.g.
 
 * 10 % dropped poses and, separately, 0.2 s extra latency: the vehicle lands, reaches the
   target, ends within gamma_g = 0.1 m of it, and its maximum path error after landing stays
-  within the paper's 0.10 m (measured: dropouts 0.050-0.060 m, latency 0.053-0.076 m).
+  within the paper's 0.10 m (measured: dropouts 0.059-0.066 m, latency 0.058-0.073 m).
 * Frozen tracker: the fin command is safe within the 0.25 s stale timeout of the freeze and
   until it ends; the first fresh pose after it gives a tracking command again.
 * Current step of 0.03 m/s across the helix at t = 60 s: the vehicle stays in the pool and
@@ -80,12 +80,15 @@ def test_two_tenths_of_a_second_extra_latency_still_lands_and_reaches_the_target
 # Regression: before the controllers bridged lost samples (robcutt_control.sampling), a
 # dropped pose desynchronised the ESO from the effort applied for two periods; with 10 %
 # dropouts the heading loop limit-cycled at ~0.4 m after 40 s (landing 187/335/104 s).
-def test_ten_percent_dropped_poses_keep_the_nominal_tracking_after_60_s(runs):
+# Now (measured) the runs land at 79.1/47.85/48.85 s: seed 1's approach crosses the helix
+# and loops back twice before it settles, as it does without dropouts (77.35 s).
+def test_ten_percent_dropped_poses_keep_the_nominal_tracking_after_landing(runs):
     for seed in SEEDS:
         r = runs(DROPOUTS, seed)
+        landed = r.metrics['landing_time_s']
+        assert landed < 100.0, f'seed {seed}'
         errors = path_error_series(r.helix_result.helix, r.log[:, COL['x']:COL['z'] + 1])
-        assert errors[r.column('t') >= 60.0].max() <= PAPER_BOUND, f'seed {seed}'
-        assert r.metrics['landing_time_s'] < 120.0, f'seed {seed}'
+        assert errors[r.column('t') >= landed].max() <= PAPER_BOUND, f'seed {seed}'
 
 
 @pytest.mark.parametrize('mode', ['hold', 'silent'])

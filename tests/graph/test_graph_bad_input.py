@@ -8,7 +8,7 @@ from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
 
-from graph_tools import Probe, start_node, stop, unique_namespace
+from graph_tools import start_node, stop, unique_namespace
 from robcutt_bringup.processes import executable_path
 from robcutt_common import qos, topics
 from robcutt_common.conversions import ns_to_stamp, stamp_to_ns
@@ -16,13 +16,6 @@ from robcutt_control.adrc.controllers import DEPTH_DEFAULTS, DepthADRC
 from robcutt_msgs.msg import ControllerState, FinCommand, GuidanceSetpoint
 
 pytestmark = pytest.mark.graph
-
-
-@pytest.fixture
-def probe():
-    p = Probe('bad_input_probe')
-    yield p
-    p.close()
 
 
 def _double(name, value):

@@ -11,7 +11,15 @@ import pytest
 from rosbags.highlevel import AnyReader
 
 from robcutt_bringup.processes import executable_path
+from robcutt_bringup.recording.reader import read_messages
+from robcutt_bringup.scenario import load_scenario
+from robcutt_common.conversions import stamp_to_ns
+from robcutt_common.fin import FinSetpoint
 from robcutt_common.isolation import claim_domain_id
+from robcutt_common.spec import from_mapping
+from robcutt_control.allocation.allocator import AllocationParams, FinAllocator
+from robcutt_control.allocation.rate_limit import FinRateLimiter
+from robcutt_msgs.msg import FinCommand
 
 pytestmark = pytest.mark.graph
 
@@ -32,6 +40,18 @@ def _pids(run_dir, timeout=60.0, want='vehicle'):
             pass
         time.sleep(0.1)
     raise AssertionError('the launcher did not start the vehicle')
+
+
+def _wait_for_line(path, text, timeout=60.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            if text in path.read_text():
+                return
+        except OSError:
+            pass
+        time.sleep(0.1)
+    raise AssertionError(f'{path.name} never said {text!r}')
 
 
 def _gone(pid):
@@ -80,12 +100,15 @@ def test_sigint_mid_run_stops_every_child_within_2_s_and_the_bag_is_valid(tmp_pa
     assert counts['/robcutt/ground_truth'] >= len(commands)
 
 
-def test_restart_policy_restarts_a_killed_controller_and_the_run_goes_on(tmp_path):
+def test_restart_policy_restarts_a_killed_controller_and_the_fins_ramp_back(tmp_path):
+    bag = tmp_path / 'bag'
     launcher = _bringup('--scenario', 'paper_n1', '--clock', 'realtime', '--run-dir',
-                        str(tmp_path / 'run'), '--on-node-exit', 'restart')
+                        str(tmp_path / 'run'), '--on-node-exit', 'restart', '--record', str(bag))
     try:
         pids = _pids(tmp_path / 'run')
-        time.sleep(3.0)
+        allocation_log = tmp_path / 'run' / 'fin_allocation.log'
+        _wait_for_line(allocation_log, 'first fin command')
+        time.sleep(1.0)
         os.kill(pids['heading_controller'], signal.SIGKILL)
         deadline = time.monotonic() + 20
         while time.monotonic() < deadline:
@@ -94,7 +117,8 @@ def test_restart_policy_restarts_a_killed_controller_and_the_run_goes_on(tmp_pat
                 break
             time.sleep(0.2)
         assert new['heading_controller'] != pids['heading_controller']
-        time.sleep(3.0)
+        _wait_for_line(allocation_log, 'fresh efforts after the safe command')
+        time.sleep(2.0)
         assert launcher.poll() is None                   # the run goes on
         log = (tmp_path / 'run' / 'heading_controller.log').read_text()
         assert log.count('heading_controller parameters') == 2   # started twice
@@ -105,6 +129,54 @@ def test_restart_policy_restarts_a_killed_controller_and_the_run_goes_on(tmp_pat
             launcher.kill()
     assert 'node heading_controller exited with code -9; restarting it (1/3)' in err
     assert launcher.returncode == 128 + signal.SIGINT
+    _assert_the_fins_ramp_back_after_the_safe_command(bag)
+
+
+def _assert_the_fins_ramp_back_after_the_safe_command(bag):
+    """Replays the allocation's rate limiter on the recorded demands (``wrench``) from the
+    first safe command on (the restart can give more than one): every tracking command is
+    the limiter's, and none moves faster than the fins' rate limits from the one before
+    (the first after a safe command: one period from it)."""
+    params = from_mapping(AllocationParams,
+                          load_scenario('paper_n1').algorithm_parameters('fin_allocation'))
+    allocator, limiter = FinAllocator(params), FinRateLimiter(params)
+    commands, demands = [], {}
+    for m in read_messages(bag, ['/robcutt/fin_command', '/robcutt/wrench']):
+        stamp = stamp_to_ns(m.msg.header.stamp.sec, m.msg.header.stamp.nanosec)
+        if m.topic.endswith('wrench'):
+            w = m.msg.wrench
+            demands[stamp] = (w.force.x, w.torque.z, w.force.z)
+        elif not commands or stamp != commands[-1][0]:      # a repeat re-sends the same
+            commands.append((stamp, m.msg))
+    modes = [c.mode for _, c in commands]
+    first_safe = modes.index(FinCommand.MODE_SAFE)            # the controller was down
+    resume = modes.index(FinCommand.MODE_TRACKING, first_safe)  # and came back
+    first_demand = allocator.allocate(*demands[commands[resume][0]])
+    # without the limiter this first command would step by more than the rate limit
+    assert max(abs(first_demand.freq_left), abs(first_demand.freq_right)) > \
+        params.freq_rate_max * params.period
+    compared, previous, previous_stamp, after_safe = 0, None, None, False
+    for stamp, cmd in commands[first_safe:]:
+        got = _setpoint(cmd)
+        if cmd.mode == FinCommand.MODE_SAFE:      # sent as it is; the ramp starts from it
+            limiter.hold(got, stamp)
+            previous, previous_stamp, after_safe = got, stamp, True
+            continue
+        expected = limiter.limit(allocator.allocate(*demands[stamp]), stamp)
+        assert got.as_tuple() == pytest.approx(expected.as_tuple(), abs=1e-12)
+        span = params.period if after_safe else \
+            max((stamp - previous_stamp) * 1e-9, params.period)
+        for field, rate in (('freq_left', params.freq_rate_max),
+                            ('freq_right', params.freq_rate_max),
+                            ('deflection', params.deflection_rate_max)):
+            assert abs(getattr(got, field) - getattr(previous, field)) <= rate * span + 1e-9
+        previous, previous_stamp, after_safe = got, stamp, False
+        compared += 1
+    assert compared >= 20                         # seconds of the resumed run
+
+
+def _setpoint(cmd) -> FinSetpoint:
+    return FinSetpoint(cmd.freq_left, cmd.freq_right, cmd.amplitude, cmd.phase, cmd.deflection)
 
 
 def test_the_launcher_refuses_a_domain_that_has_robcutt_nodes(tmp_path):

@@ -8,12 +8,13 @@ from nav_msgs.msg import Odometry, Path
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
-from graph_tools import Probe, start_node, stop, unique_namespace
+from graph_tools import start_node, stop, unique_namespace
 from robcutt_common import qos, topics
 from robcutt_common.conversions import ns_to_stamp, quaternion_to_yaw, stamp_to_ns, yaw_to_quaternion
 from robcutt_common.fin import FinSetpoint
 from robcutt_control.adrc.controllers import HEADING_DEFAULTS, HeadingADRC
 from robcutt_control.allocation.allocator import AllocationParams, FinAllocator
+from robcutt_control.allocation.rate_limit import FinRateLimiter
 from robcutt_guidance.helix import generate_helix
 from robcutt_guidance.los import LosGuidance, LosParams
 from robcutt_guidance.nodes.helix_msg import helix_to_msg
@@ -27,13 +28,6 @@ HELIX = generate_helix((0.498, 0.592, 0.348), (2.3, 0.9, 0.6), (2.3, 2.0), 1.1, 
 
 def _stamp(msg, ns):
     msg.header.stamp.sec, msg.header.stamp.nanosec = ns_to_stamp(ns)
-
-
-@pytest.fixture
-def probe():
-    p = Probe('test_probe')
-    yield p
-    p.close()
 
 
 def test_guidance_node_equals_los_guidance(probe, tmp_path):
@@ -183,6 +177,7 @@ def test_fin_allocation_node_equals_fin_allocator(probe, tmp_path):
     finally:
         assert stop(proc) == 0
     alloc = FinAllocator(AllocationParams())
+    limiter = FinRateLimiter(AllocationParams())      # the fins start at rest: a ramp
     by_stamp = {}
     for m in got:
         by_stamp.setdefault(stamp_to_ns(m.header.stamp.sec, m.header.stamp.nanosec), m)
@@ -191,7 +186,7 @@ def test_fin_allocation_node_equals_fin_allocator(probe, tmp_path):
         if k == 7:
             continue
         m = by_stamp[(k + 1) * 50_000_000]
-        exp = alloc.allocate(*demands[k])
+        exp = limiter.limit(alloc.allocate(*demands[k]), (k + 1) * 50_000_000)
         assert (m.freq_left, m.freq_right, m.amplitude, m.phase, m.deflection) == \
             exp.as_tuple()
         assert m.mode == FinCommand.MODE_TRACKING

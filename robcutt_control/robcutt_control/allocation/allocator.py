@@ -61,6 +61,14 @@ class AllocationParams:
                                     min=0.0, min_exclusive=True)
     cruise_speed: float = param(0.074, 'cruise surge speed at cruise_frequency (design '
                                 'speed of the thrust inversion)', 'm/s', min=0.0)
+    freq_rate_max: float = param(2.0, 'rate limit of each fin frequency command (set it to '
+                                 'the fin driver\'s own limit)', 'Hz/s', min=0.0,
+                                 min_exclusive=True)
+    deflection_rate_max: float = param(60 * DEG, 'rate limit of the deflection command (the '
+                                       'fin driver\'s own limit)', 'rad/s', min=0.0,
+                                       min_exclusive=True)
+    period: float = param(0.05, 'control period: one command moves at most one period of '
+                          'the rate limits', 's', min=0.0, min_exclusive=True)
     surge_priority: float = param(0.5, 'fraction of the surge demand given up when the yaw '
                                   'or heave demand is full (principle 3)', '', min=0.0,
                                   max=1.0)

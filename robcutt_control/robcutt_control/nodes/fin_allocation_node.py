@@ -8,6 +8,9 @@ plus the combined demand ``wrench`` (geometry_msgs/WrenchStamped).
 Safety: a non-finite value never reaches ``fin_command``. Efforts older than
 ``node.stale_timeout`` give the safe command (zero frequency, neutral deflection,
 ``MODE_SAFE``), and so does a watchdog when no fresh efforts arrived for that long.
+Every other command changes at most at the fins' rate limits (``freq_rate_max``,
+``deflection_rate_max``; ``allocation/rate_limit.py``), so after the safe command, or a
+controller restart, the fins ramp back instead of stepping.
 """
 from __future__ import annotations
 
@@ -25,6 +28,7 @@ from robcutt_common.ros_params import ParameterBinding, log_summary
 from robcutt_common.spec import param, validate
 from robcutt_common.stamp_join import StampJoin
 from robcutt_control.allocation.allocator import AllocationParams, FinAllocator
+from robcutt_control.allocation.rate_limit import FinRateLimiter
 from robcutt_msgs.msg import FinCommand
 
 
@@ -54,6 +58,7 @@ class FinAllocationNode(Node):
         self.settings = ParameterBinding(self, AllocationNodeSettings, prefix='node.').value
         log_summary(self, 'fin allocation parameters', self.params)
         self.allocator = FinAllocator(self.params)
+        self.limiter = FinRateLimiter(self.params)
         self.join = StampJoin(('surge', 'heading', 'depth'), self._compute, self._repeat)
         self.last_command: FinCommand | None = None
         self.pub_cmd = self.create_publisher(FinCommand, topics.FIN_COMMAND, qos.CONTROL)
@@ -66,6 +71,7 @@ class FinAllocationNode(Node):
 
     def _on_params(self, params: AllocationParams) -> None:
         self.params, self.allocator = params, FinAllocator(params)
+        self.limiter.params = params     # new rates; the ramp goes on from the last command
 
     def _input(self, name: str, msg: WrenchStamped) -> None:
         self.join.add(name, stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec), msg)
@@ -88,21 +94,33 @@ class FinAllocationNode(Node):
         if age > self.settings.stale_timeout * 1e9:
             self.get_logger().warning(f'efforts {age * 1e-9:.3f} s old: safe fin command',
                                       throttle_duration_sec=1.0)
-            self._publish(fin_command_message(self.safe_setpoint(), stamp, FinCommand.MODE_SAFE))
+            self._publish_safe(stamp)
             return
         setpoint = self.allocator.allocate(tau_u, tau_r, tau_w)
-        mode = FinCommand.MODE_TRACKING
         if not setpoint.is_finite():   # the allocator never returns NaN; belt and braces
-            setpoint, mode = self.safe_setpoint(), FinCommand.MODE_SAFE
+            self._publish_safe(stamp)
+            return
+        if self.last_command is None:
+            self.get_logger().info('first fin command: the fins ramp up at the rate limits')
+        elif self.last_command.mode == FinCommand.MODE_SAFE:
+            self.get_logger().info('fresh efforts after the safe command: the fins ramp '
+                                   'back at the rate limits')
+        setpoint = self.limiter.limit(setpoint, stamp)
         wrench = WrenchStamped()
         wrench.header = inputs['surge'].header
         wrench.wrench.force.x, wrench.wrench.torque.z, wrench.wrench.force.z = tau_u, tau_r, tau_w
         self.pub_wrench.publish(wrench)
-        self._publish(fin_command_message(setpoint, stamp, mode))
+        self._publish(fin_command_message(setpoint, stamp, FinCommand.MODE_TRACKING))
 
     def _publish(self, msg: FinCommand) -> None:
         self.last_command = msg
         self.pub_cmd.publish(msg)
+
+    def _publish_safe(self, stamp: int) -> None:
+        """The safe command, past the rate limiter: the next commands ramp on from it."""
+        setpoint = self.safe_setpoint()
+        self.limiter.hold(setpoint, stamp)
+        self._publish(fin_command_message(setpoint, stamp, FinCommand.MODE_SAFE))
 
     def _watchdog(self) -> None:
         """No fresh efforts for stale_timeout: command the safe fins once."""
@@ -113,7 +131,7 @@ class FinAllocationNode(Node):
                             self.last_command.header.stamp.nanosec)
         if now - stamp > self.settings.stale_timeout * 1e9:
             self.get_logger().warning('no fresh efforts: safe fin command')
-            self._publish(fin_command_message(self.safe_setpoint(), now, FinCommand.MODE_SAFE))
+            self._publish_safe(now)
 
 
 def main(args=None) -> int:
