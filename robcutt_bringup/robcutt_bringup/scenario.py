@@ -96,11 +96,17 @@ def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any], where: str 
 
 def _like(default: Any, value: Any) -> Any:
     """An integer given where the default is a float becomes a float (ROS parameters
-    are typed: ``--set guidance.lookahead=1`` must still be a double)."""
+    are typed: ``--set guidance.lookahead=1`` must still be a double), and so does a
+    number YAML left as a string (``1e9``)."""
     def number(x):
         return isinstance(x, (int, float)) and not isinstance(x, bool)
     if isinstance(default, float) and number(value):
         return float(value)
+    if isinstance(default, float) and isinstance(value, str):
+        try:                  # YAML 1.1 reads 1e9 (no dot) as a string
+            return float(value)
+        except ValueError:
+            return value      # from_mapping names the parameter that is not a number
     if isinstance(default, list) and isinstance(value, list) and \
             any(isinstance(d, float) for d in default) and all(number(v) for v in value):
         return [float(v) for v in value]

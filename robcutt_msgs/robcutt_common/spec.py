@@ -115,6 +115,8 @@ def _coerce(f: dataclasses.Field, value: Any, owner: str) -> Any:
         return value
     if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
+    if isinstance(default, float) and not isinstance(value, float):
+        raise ValueError(f'{owner}.{f.name} = {value!r}: must be a number')
     if isinstance(default, int) and not isinstance(default, bool):
         if isinstance(value, float) and value.is_integer():
             return int(value)

@@ -119,3 +119,13 @@ def test_simulate_rejects_a_bad_override():
 def _simulate() -> str:
     from robcutt_bringup.processes import executable_path
     return executable_path('robcutt_bringup', 'simulate')
+
+
+def test_an_override_in_exponent_form_is_a_number_and_a_word_is_rejected_by_name():
+    # YAML 1.1 reads 1e9 (no dot) as a string; the override still means the number
+    s = load_scenario('paper_n1', ['fin_allocation.freq_rate_max=1e9'])
+    assert s.parameters['fin_allocation']['freq_rate_max'] == 1e9
+    with pytest.raises(ValueError, match=r"AllocationParams.freq_rate_max = 'fast': must be a "
+                                         r"number"):
+        closed_loop.check_parameters(load_scenario('paper_n1',
+                                                   ['fin_allocation.freq_rate_max=fast']))
