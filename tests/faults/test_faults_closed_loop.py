@@ -10,7 +10,7 @@ Bounds asserted, measured first with e.g.
 * Frozen tracker: the fin command is safe within the 0.25 s stale timeout of the freeze and
   until it ends; the first fresh pose after it gives a tracking command again.
 * Current step of 0.03 m/s across the helix at t = 60 s: the vehicle stays in the pool and
-  still reaches the target; the error after landing roughly doubles (0.148-0.154 m), bound
+  still reaches the target; the error after landing roughly doubles (0.148-0.153 m), bound
   0.20 m.
 * A 0.3 m/s current into the wall: the run ends with 'left the work volume: ...' and the
   last fin command is the safe one.
