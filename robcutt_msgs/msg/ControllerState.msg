@@ -1,6 +1,6 @@
 # Internal state of one controller (ADRC, paper eqs. 15 and 20; or the PID baseline),
-# published with its effort. One type serves the surge, heading and depth controllers; the fields are in
-# the units of that controller's channel:
+# published with its effort. One type serves the surge, heading and depth controllers;
+# the fields are in the units of that controller's channel:
 #
 #   channel   reference / zeta1   td_rate / zeta2   zeta3           effort
 #   SURGE     u [m/s]             du/dt [m/s^2]     0 (unused)      tau_u [N]

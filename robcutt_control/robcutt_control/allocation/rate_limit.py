@@ -7,9 +7,11 @@ demand steps by up to 2 Hz in one 0.05 s period (1713 of 2787 steps exceed the f
 (``freq_rate_max``, ``deflection_rate_max``), so that
 
 * the command on ``fin_command`` is what the fins actually do. With the driver's rates
-  and one command a period the driver's own limit then never acts and the closed loop is
-  the one without the limiter, up to rounding, except after a lost tracking sample: there
-  the fins held the limited command through the gap instead of moving on toward the raw one;
+  and one command a period the driver's own limit never acts, and the fins move as the
+  raw command would have moved them, except after a lost tracking sample (the fins hold
+  the limited command through the gap instead of moving on toward the raw one) and up
+  to rounding; the approach to the helix amplifies both, so landing times move (paper_n1
+  seed 1: 51.6 s without the limiter, 77.4 s with it), the error after landing does not;
 * after the safe command (stale efforts, a controller that died and was restarted) and
   at start-up, the command ramps up from the resting fins instead of stepping to the demand.
 
