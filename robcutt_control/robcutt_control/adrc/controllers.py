@@ -48,7 +48,21 @@ def wrap_to_pi(a: float) -> float:
 
 
 @dataclasses.dataclass(frozen=True)
-class AdrcParams:
+class ChannelLimits:
+    """The control period and effort limits of one channel, shared by ADRC and PID."""
+
+    period: float = param(0.05, 'control period h', 's', min=0.0, max=1.0,
+                          min_exclusive=True)
+    effort_min: float = param(-0.3, 'lower effort limit', 'N or N m')
+    effort_max: float = param(0.3, 'upper effort limit', 'N or N m')
+
+    def __post_init__(self):
+        validate(self)
+        require_ordered(self, 'effort_min', 'effort_max')
+
+
+@dataclasses.dataclass(frozen=True)
+class AdrcParams(ChannelLimits):
     """Parameters of one ADRC channel (Table I, plus period and effort limits).
 
     Units depend on the channel: x = u [m/s] for surge, psi [rad] for heading,
@@ -65,14 +79,9 @@ class AdrcParams:
                       'x-derivative per effort unit', min=0.0, min_exclusive=True)
     kp: float = param(16.0, 'proportional gain k_p', '1/s (surge) or 1/s^2', min=0.0)
     kd: float = param(9.6, 'derivative gain k_d (unused by surge)', '1/s', min=0.0)
-    period: float = param(0.05, 'control period h', 's', min=0.0, max=1.0,
-                          min_exclusive=True)
-    effort_min: float = param(-0.3, 'lower effort limit', 'N or N m')
-    effort_max: float = param(0.3, 'upper effort limit', 'N or N m')
 
     def __post_init__(self):
-        validate(self)
-        require_ordered(self, 'effort_min', 'effort_max')
+        super().__post_init__()
         if not self.omega_o * self.period < 2.0:
             raise ValueError(f'AdrcParams: omega_o * period = {self.omega_o * self.period} '
                              'must be < 2 (forward-Euler ESO stability)')

@@ -33,23 +33,14 @@ from robcutt_common import qos, topics
 from robcutt_common.node_main import run_node
 from robcutt_common.conversions import quaternion_to_yaw, stamp_to_ns
 from robcutt_common.ros_params import ParameterBinding, log_summary
-from robcutt_common.spec import param, validate
 from robcutt_common.stamp_join import StampJoin
+from robcutt_control.nodes.settings import StaleInputSettings
 from robcutt_control.sampling import RESTART, max_gap_periods, periods_since, update_controller
 from robcutt_control.pid.selection import (DEPTH_CONTROLLER_DEFAULTS,
                                            HEADING_CONTROLLER_DEFAULTS,
                                            SURGE_CONTROLLER_DEFAULTS, ControllerParams,
                                            make_controller)
 from robcutt_msgs.msg import ControllerState, GuidanceSetpoint
-
-
-@dataclasses.dataclass(frozen=True)
-class ControllerNodeSettings:
-    stale_timeout: float = param(0.25, 'inputs older than this (5 periods) give the safe '
-                                 'output', 's', min=0.0, min_exclusive=True)
-
-    def __post_init__(self):
-        validate(self)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -94,7 +85,7 @@ class ControllerNode(Node):
         self.channel = channel
         self.params = ParameterBinding(self, ControllerParams, on_change=self._on_params,
                                        defaults=channel.defaults).value
-        self.settings = ParameterBinding(self, ControllerNodeSettings, prefix='node.').value
+        self.settings = ParameterBinding(self, StaleInputSettings, prefix='node.').value
         log_summary(self, f'{channel.node_name} parameters', self.params)
         self.controller = make_controller(channel.controller, self.params)
         self.join = StampJoin(('setpoint', 'odometry'), self._compute, self._repeat)

@@ -14,7 +14,6 @@ controller restart, the fins ramp back instead of stepping.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 
 from geometry_msgs.msg import WrenchStamped
@@ -25,20 +24,11 @@ from robcutt_common.node_main import run_node
 from robcutt_common.conversions import ns_to_stamp, stamp_to_ns
 from robcutt_common.fin import FinSetpoint
 from robcutt_common.ros_params import ParameterBinding, log_summary
-from robcutt_common.spec import param, validate
 from robcutt_common.stamp_join import StampJoin
 from robcutt_control.allocation.allocator import AllocationParams, FinAllocator
 from robcutt_control.allocation.rate_limit import FinRateLimiter
+from robcutt_control.nodes.settings import StaleInputSettings
 from robcutt_msgs.msg import FinCommand
-
-
-@dataclasses.dataclass(frozen=True)
-class AllocationNodeSettings:
-    stale_timeout: float = param(0.25, 'efforts older than this (5 periods) give the safe '
-                                 'fin command', 's', min=0.0, min_exclusive=True)
-
-    def __post_init__(self):
-        validate(self)
 
 
 def fin_command_message(setpoint: FinSetpoint, stamp_ns: int, mode: int) -> FinCommand:
@@ -55,7 +45,7 @@ class FinAllocationNode(Node):
     def __init__(self):
         super().__init__('fin_allocation')
         self.params = ParameterBinding(self, AllocationParams, on_change=self._on_params).value
-        self.settings = ParameterBinding(self, AllocationNodeSettings, prefix='node.').value
+        self.settings = ParameterBinding(self, StaleInputSettings, prefix='node.').value
         log_summary(self, 'fin allocation parameters', self.params)
         self.allocator = FinAllocator(self.params)
         self.limiter = FinRateLimiter(self.params)

@@ -47,9 +47,9 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from robcutt_common.spec import param, require_ordered, validate
+from robcutt_common.spec import param, validate
 
-from robcutt_control.adrc.controllers import ControllerStateData, wrap_to_pi
+from robcutt_control.adrc.controllers import ChannelLimits, ControllerStateData, wrap_to_pi
 
 
 @dataclasses.dataclass(frozen=True)
@@ -74,17 +74,11 @@ class PidGains:
 
 
 @dataclasses.dataclass(frozen=True)
-class PidParams(PidGains):
+class PidParams(ChannelLimits, PidGains):
     """One PID channel: its gains plus the channel's period and effort limits."""
 
-    period: float = param(0.05, 'control period h', 's', min=0.0, max=1.0,
-                          min_exclusive=True)
-    effort_min: float = param(-0.3, 'lower effort limit', 'N or N m')
-    effort_max: float = param(0.3, 'upper effort limit', 'N or N m')
-
     def __post_init__(self):
-        validate(self)
-        require_ordered(self, 'effort_min', 'effort_max')
+        super().__post_init__()          # ChannelLimits: every field, and min <= max
         if not self.tracking_time >= self.period:
             raise ValueError(f'PidParams: tracking_time = {self.tracking_time} s must be >= '
                              f'period = {self.period} s (back-calculation stability)')

@@ -1,0 +1,19 @@
+"""The node-adapter settings (``node.*`` parameters) shared by the control nodes."""
+from __future__ import annotations
+
+import dataclasses
+
+from robcutt_common.spec import param, validate
+
+
+@dataclasses.dataclass(frozen=True)
+class StaleInputSettings:
+    """How old an input may be before a control node makes its output safe."""
+
+    stale_timeout: float = param(0.25, 'inputs older than this (5 periods) give the safe '
+                                 'output: no effort from a controller, the safe fin '
+                                 'command from the allocation', 's', min=0.0,
+                                 min_exclusive=True)
+
+    def __post_init__(self):
+        validate(self)
