@@ -55,7 +55,7 @@ class FinRateLimiter:
     def _span(self, stamp_ns: int) -> float:
         """Seconds of rate limit this command may use [s]."""
         period = self.params.period
-        if self.resuming or self.last_stamp is None:
+        if self.resuming:              # start-up or after the safe command
             return period
         dt_ns = stamp_ns - self.last_stamp
         if dt_ns <= 0:
