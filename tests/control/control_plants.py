@@ -1,4 +1,4 @@
-"""Simple discrete test plants for the ADRC tests (zero-order hold, 10 Euler substeps).
+"""Simple discrete test plants for the ADRC and PID tests (zero-order hold, 10 Euler substeps).
 
 first-order  x' = b tau - d x + f          (surge: x = u)
 second-order y'' = b tau - d y' + f        (heading, depth)
@@ -8,6 +8,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from robcutt_control.adrc import wrap_to_pi
 
 H = 0.05          # control period [s]
 SUBSTEPS = 10
@@ -48,6 +50,29 @@ def run_second_order(ctrl, b, reference, duration, y0=0.0, d=0.32, f=0.0, wrap=F
         rows.append((t + H, y, tau))
     a = np.array(rows)
     return a[:, 0], a[:, 1], a[:, 2]
+
+
+HEADING_B = 0.45   # heading plant gain of the wrap tests [rad/s^2 per N m]
+
+
+def assert_turns_the_short_way(ctrl, psi_d, duration, overshoot):
+    """psi = 6.2 rad -> psi_d = 0.1 rad (mod 2 pi) is +0.183 rad, not -6.1 rad: psi never
+    turns the long way, overshoots by at most ``overshoot`` of the turn, and settles."""
+    t, psi, _ = run_second_order(ctrl, HEADING_B, psi_d, duration, y0=6.2, wrap=True)
+    target = 0.1 + 2 * math.pi
+    assert psi.min() >= 6.2 - 1e-3                 # never turns the long way
+    assert psi.max() <= target + overshoot * 0.183
+    assert abs(psi[-1] - target) < 2e-3
+
+
+def rotating_reference_run(ctrl, duration=60.0):
+    """psi_d(t) = 6.0 + 0.05 t (mod 2 pi), crossing 2 pi once; returns t, psi (unwrapped)
+    and the wrapped tracking error."""
+    def ref(t):
+        return math.fmod(6.0 + 0.05 * t, 2 * math.pi)
+    t, psi, _ = run_second_order(ctrl, HEADING_B, ref, duration, y0=6.0, wrap=True)
+    err = np.array([wrap_to_pi(ref(tt) - p) for tt, p in zip(t, psi)])
+    return t, psi, err
 
 
 def settling_time(t, y, target, tol):

@@ -12,7 +12,8 @@ from robcutt_control.adrc import (
     DEPTH_DEFAULTS, HEADING_DEFAULTS, SURGE_DEFAULTS, AdrcParams, ControllerStateData,
     DepthADRC, HeadingADRC, SurgeADRC, wrap_to_pi)
 
-from control_plants import H, run_first_order, run_second_order, settling_time
+from control_plants import (H, assert_turns_the_short_way, rotating_reference_run,
+                            run_first_order, run_second_order, settling_time)
 
 CONFIG = Path(__file__).resolve().parents[2] / 'robcutt_control' / 'config'
 GAINS = [0.5, 1.0, 2.0]   # true b / b0
@@ -123,20 +124,12 @@ def test_heading_rejects_constant_disturbance(k):
 # ---------------------------------------------------------------- heading wrap
 @pytest.mark.parametrize('psi_d', [0.1, 0.1 + 2 * math.pi, 0.1 - 2 * math.pi])
 def test_heading_turns_the_short_way_across_zero(psi_d):
-    """psi = 6.2 rad -> psi_d = 0.1 rad is +0.183 rad, not -6.1 rad."""
-    t, psi, _ = run_second_order(HeadingADRC(), 0.45, psi_d, 30.0, y0=6.2, wrap=True)
-    target = 0.1 + 2 * math.pi
-    assert psi.min() >= 6.2 - 1e-3                 # never turns the long way
-    assert psi.max() <= target + 0.1 * 0.183      # overshoot <= 10 % of the turn
-    assert abs(psi[-1] - target) < 2e-3
+    assert_turns_the_short_way(HeadingADRC(), psi_d, 30.0, overshoot=0.1)
 
 
 def test_heading_tracks_a_reference_rotating_through_2pi():
     """psi_d(t) = 6.0 + 0.05 t (mod 2 pi) for 60 s: three crossings are not needed, one is."""
-    def ref(t):
-        return math.fmod(6.0 + 0.05 * t, 2 * math.pi)
-    t, psi, _ = run_second_order(HeadingADRC(), 0.45, ref, 60.0, y0=6.0, wrap=True)
-    err = np.array([wrap_to_pi(ref(tt) - p) for tt, p in zip(t, psi)])
+    t, psi, err = rotating_reference_run(HeadingADRC())
     assert np.abs(err[t > 20]).max() < 0.05
     assert psi.max() - psi.min() < 0.05 * 60 + 0.1       # no extra revolution
 

@@ -8,12 +8,13 @@ import pytest
 import yaml
 
 from robcutt_common.spec import algorithm_parameters, from_mapping, ros_parameters
-from robcutt_control.adrc import ControllerStateData, wrap_to_pi
+from robcutt_control.adrc import ControllerStateData
 from robcutt_control.pid import (
     DEPTH_CONTROLLER_DEFAULTS, HEADING_CONTROLLER_DEFAULTS, SURGE_CONTROLLER_DEFAULTS,
     ControllerParams, DepthPID, HeadingPID, PidGains, PidParams, SurgePID, pole_placement)
 
-from control_plants import H, run_first_order, run_second_order, settling_time
+from control_plants import (H, assert_turns_the_short_way, rotating_reference_run,
+                            run_first_order, run_second_order, settling_time)
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = ROOT / 'robcutt_control' / 'config'
@@ -235,22 +236,13 @@ def test_surge_no_windup_against_unreachable_reference():
 # ---------------------------------------------------------------- heading wrap
 @pytest.mark.parametrize('psi_d', [0.1, 0.1 + 2 * math.pi, 0.1 - 2 * math.pi])
 def test_heading_turns_the_short_way_across_zero(psi_d):
-    """psi = 6.2 rad -> psi_d = 0.1 rad is +0.183 rad, not -6.1 rad."""
-    t, psi, _ = run_second_order(HeadingPID(tuned('heading_controller')), 0.45, psi_d, 40.0,
-                                 y0=6.2, wrap=True)
-    target = 0.1 + 2 * math.pi
-    assert psi.min() >= 6.2 - 1e-3                 # never turns the long way
-    assert psi.max() <= target + 0.25 * 0.183     # overshoot <= 25 % of the turn
-    assert abs(psi[-1] - target) < 2e-3
+    assert_turns_the_short_way(HeadingPID(tuned('heading_controller')), psi_d, 40.0,
+                               overshoot=0.25)
 
 
 def test_heading_tracks_a_reference_rotating_through_2pi():
     """psi_d(t) = 6.0 + 0.05 t (mod 2 pi) for 60 s; psi crosses 2 pi once."""
-    def ref(t):
-        return math.fmod(6.0 + 0.05 * t, 2 * math.pi)
-    t, psi, _ = run_second_order(HeadingPID(tuned('heading_controller')), 0.45, ref, 60.0,
-                                 y0=6.0, wrap=True)
-    err = np.array([wrap_to_pi(ref(tt) - p) for tt, p in zip(t, psi)])
+    t, psi, err = rotating_reference_run(HeadingPID(tuned('heading_controller')))
     assert np.abs(err[t > 20]).max() < 0.02       # a PID with integral tracks the ramp
     assert psi.max() - psi.min() < 0.05 * 60 + 0.1       # no extra revolution
 

@@ -2,6 +2,7 @@
 started from their `ros2 run` location. Imported by the tests as a plain module."""
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -12,6 +13,7 @@ import yaml
 from rclpy.executors import SingleThreadedExecutor
 
 from robcutt_bringup.processes import executable_path
+from robcutt_common.conversions import stamp_to_ns
 
 
 class Probe:
@@ -67,3 +69,39 @@ def stop(process: subprocess.Popen, timeout: float = 5.0) -> int:
 
 def unique_namespace(prefix: str) -> str:
     return f'{prefix}_{os.getpid()}_{int(time.monotonic() * 1000) % 100000}'
+
+
+def launcher_pids(run_dir, timeout: float = 60.0, want: str = 'vehicle') -> dict:
+    """The launcher's ``<run-dir>/pids.json`` (node -> pid) once it lists ``want``."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            pids = json.loads((run_dir / 'pids.json').read_text())
+            if want in pids:
+                return pids
+        except (OSError, ValueError):
+            pass
+        time.sleep(0.1)
+    raise AssertionError(f'the launcher did not start the {want} within {timeout} s')
+
+
+def wait_for_line(path, text: str, timeout: float = 60.0) -> None:
+    """Wait until the log file ``path`` contains ``text``."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            if text in path.read_text():
+                return
+        except OSError:
+            pass
+        time.sleep(0.1)
+    raise AssertionError(f'{path.name} never said {text!r}')
+
+
+def first_per_stamp(messages) -> dict:
+    """``{header stamp [ns]: message}``, the first message of each stamp (a node re-sends
+    its last output on a repeated input)."""
+    out: dict = {}
+    for m in messages:
+        out.setdefault(stamp_to_ns(m.header.stamp.sec, m.header.stamp.nanosec), m)
+    return out

@@ -10,6 +10,7 @@ import time
 import pytest
 from rosbags.highlevel import AnyReader
 
+from graph_tools import launcher_pids, wait_for_line
 from robcutt_bringup.processes import executable_path
 from robcutt_bringup.recording.reader import read_messages
 from robcutt_bringup.scenario import load_scenario
@@ -29,31 +30,6 @@ def _bringup(*args, **kw):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
 
 
-def _pids(run_dir, timeout=60.0, want='vehicle'):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        try:
-            pids = json.loads((run_dir / 'pids.json').read_text())
-            if want in pids:
-                return pids
-        except (OSError, ValueError):
-            pass
-        time.sleep(0.1)
-    raise AssertionError('the launcher did not start the vehicle')
-
-
-def _wait_for_line(path, text, timeout=60.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        try:
-            if text in path.read_text():
-                return
-        except OSError:
-            pass
-        time.sleep(0.1)
-    raise AssertionError(f'{path.name} never said {text!r}')
-
-
 def _gone(pid):
     try:
         os.kill(pid, 0)
@@ -67,7 +43,7 @@ def test_sigint_mid_run_stops_every_child_within_2_s_and_the_bag_is_valid(tmp_pa
     launcher = _bringup('--scenario', 'paper_n1', '--clock', 'realtime', '--record', str(bag),
                         '--run-dir', str(tmp_path / 'run'))
     try:
-        pids = _pids(tmp_path / 'run')
+        pids = launcher_pids(tmp_path / 'run')
         time.sleep(6.0)
         t0 = time.monotonic()
         launcher.send_signal(signal.SIGINT)
@@ -105,9 +81,9 @@ def test_restart_policy_restarts_a_killed_controller_and_the_fins_ramp_back(tmp_
     launcher = _bringup('--scenario', 'paper_n1', '--clock', 'realtime', '--run-dir',
                         str(tmp_path / 'run'), '--on-node-exit', 'restart', '--record', str(bag))
     try:
-        pids = _pids(tmp_path / 'run')
+        pids = launcher_pids(tmp_path / 'run')
         allocation_log = tmp_path / 'run' / 'fin_allocation.log'
-        _wait_for_line(allocation_log, 'first fin command')
+        wait_for_line(allocation_log, 'first fin command')
         time.sleep(1.0)
         os.kill(pids['heading_controller'], signal.SIGKILL)
         deadline = time.monotonic() + 20
@@ -117,7 +93,7 @@ def test_restart_policy_restarts_a_killed_controller_and_the_fins_ramp_back(tmp_
                 break
             time.sleep(0.2)
         assert new['heading_controller'] != pids['heading_controller']
-        _wait_for_line(allocation_log, 'fresh efforts after the safe command')
+        wait_for_line(allocation_log, 'fresh efforts after the safe command')
         time.sleep(2.0)
         assert launcher.poll() is None                   # the run goes on
         log = (tmp_path / 'run' / 'heading_controller.log').read_text()

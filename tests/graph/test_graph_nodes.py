@@ -8,7 +8,7 @@ from nav_msgs.msg import Odometry, Path
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
-from graph_tools import start_node, stop, unique_namespace
+from graph_tools import first_per_stamp, start_node, stop, unique_namespace
 from robcutt_common import qos, topics
 from robcutt_common.conversions import ns_to_stamp, quaternion_to_yaw, stamp_to_ns, yaw_to_quaternion
 from robcutt_common.fin import FinSetpoint
@@ -71,9 +71,7 @@ def test_guidance_node_equals_los_guidance(probe, tmp_path):
         probe.spin_until(lambda: False, 0.5)
     finally:
         assert stop(proc) == 0
-    by_stamp = {}
-    for m in got:
-        by_stamp.setdefault(stamp_to_ns(m.header.stamp.sec, m.header.stamp.nanosec), m)
+    by_stamp = first_per_stamp(got)
     assert sorted(by_stamp) == [10 + k * 50_000_000 for k in range(60)]
     los = LosGuidance(HELIX.helix, LosParams())
     for k, (x, y, z) in enumerate(poses):
@@ -125,11 +123,8 @@ def test_heading_controller_node_equals_heading_adrc(probe, tmp_path):
     for k in range(80):
         q = yaw_to_quaternion(psi[k])
         expected.append(ctrl.update(psi_d[k], quaternion_to_yaw(*q)))
-    first = {}
-    for m in efforts:
-        first.setdefault(stamp_to_ns(m.header.stamp.sec, m.header.stamp.nanosec),
-                         m.wrench.torque.z)
-    got = [first[(k + 1) * 50_000_000] for k in range(80)]
+    first = first_per_stamp(efforts)
+    got = [first[(k + 1) * 50_000_000].wrench.torque.z for k in range(80)]
     np.testing.assert_array_equal(got, expected)
     assert all(e == 0.0 for m in efforts for e in (m.wrench.force.x, m.wrench.force.z))
     s = states[-1]
@@ -178,9 +173,7 @@ def test_fin_allocation_node_equals_fin_allocator(probe, tmp_path):
         assert stop(proc) == 0
     alloc = FinAllocator(AllocationParams())
     limiter = FinRateLimiter(AllocationParams())      # the fins start at rest: a ramp
-    by_stamp = {}
-    for m in got:
-        by_stamp.setdefault(stamp_to_ns(m.header.stamp.sec, m.header.stamp.nanosec), m)
+    by_stamp = first_per_stamp(got)
     assert (8 * 50_000_000) not in by_stamp             # the NaN demand gave no command
     for k in range(40):
         if k == 7:

@@ -1,5 +1,4 @@
 """The launcher supervises its nodes: one killed node stops the run, named, within 2 s."""
-import json
 import os
 import signal
 import subprocess
@@ -7,21 +6,10 @@ import time
 
 import pytest
 
+from graph_tools import launcher_pids
 from robcutt_bringup.processes import executable_path
 
 pytestmark = pytest.mark.graph
-
-
-def _wait_for(path, timeout):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if os.path.exists(path):
-            with open(path) as f:
-                pids = json.load(f)
-            if 'vehicle' in pids:
-                return pids
-        time.sleep(0.1)
-    raise AssertionError(f'no {path} with the vehicle within {timeout} s')
 
 
 @pytest.mark.parametrize('victim', ['guidance', 'heading_controller'])
@@ -32,7 +20,7 @@ def test_killing_one_node_stops_the_launcher_non_zero_naming_it(tmp_path, victim
                                  '--run-dir', str(run_dir)],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        pids = _wait_for(run_dir / 'pids.json', 60)
+        pids = launcher_pids(run_dir)
         time.sleep(2.0)                                  # the loop is running
         assert launcher.poll() is None
         killed_at = time.monotonic()
@@ -57,7 +45,7 @@ def test_nodes_do_not_outlive_a_killed_launcher(tmp_path):
                                  'paper_n1', '--clock', 'realtime', '--quiet',
                                  '--run-dir', str(run_dir)],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    pids = _wait_for(run_dir / 'pids.json', 60)
+    pids = launcher_pids(run_dir)
     time.sleep(1.0)
     launcher.kill()
     launcher.wait()
