@@ -1,10 +1,12 @@
 """The launcher's view of a running graph: everything needed for progress and summary.
 
-Subscribes (in the run's namespace) to the ground truth, the tracking pose and
-odometry, the helical path, the guidance setpoints, the combined effort and the fin
-commands, keyed by stamp. ``log()`` turns them into the same per-step table as the
-in-process simulation (``run_log.LOG_COLUMNS``), so the same metric code and the
-same CSV writer serve both.
+Subscribes (in the run's namespace) to the topics the summary is made of
+(:data:`SUMMARY_TOPICS`: the ground truth, the tracked odometry, the guidance setpoints,
+the combined effort and the fin commands, keyed by stamp) and to the latched helical
+path, and to nothing else: a lockstep step sends each of its other topics (``pose``, the
+three efforts, ``applied_wrench``) to one reader fewer. ``log()`` turns them into the
+same per-step table as the in-process simulation (``run_log.LOG_COLUMNS``), so the same
+metric code and the same CSV writer serve both.
 
 Nothing the summary depends on may be lost silently:
 
@@ -16,16 +18,18 @@ Nothing the summary depends on may be lost silently:
 * in lockstep every step publishes one ground-truth sample, so ``missing_steps()``
   also counts the steps absent between the first and the last one received.
 
-Who sent what (:mod:`robcutt_bringup.publisher_check`): on a topic with an expected
-publisher node, a message from any other node is not used, and counted
+Who sent what (:mod:`robcutt_bringup.publisher_check`): on a subscribed topic with an
+expected publisher node, a message from any other node is not used, and counted
 (``foreign_messages()``); ``check_graph()`` names each publisher of another node on
-those topics once. Lost messages are counted by :mod:`robcutt_bringup.sequence_gaps`.
+every topic with an expected publisher once, subscribed or not, from the graph
+(``get_publishers_info_by_topic``). Lost messages are counted by
+:mod:`robcutt_bringup.sequence_gaps`.
 """
 from __future__ import annotations
 
 import time
 
-from geometry_msgs.msg import PoseStamped, WrenchStamped
+from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from robcutt_bringup.publisher_check import ExpectedPublishers
@@ -38,6 +42,13 @@ from robcutt_guidance.helix_msg import helix_from_msg
 from robcutt_msgs.msg import FinCommand, GuidanceSetpoint, HelicalPath
 from robcutt_ros import qos
 from robcutt_ros.message_source import SourcedSubscription
+
+
+MONITOR = 'bringup_monitor'     # the node name
+# the topics the summary's per-step table is made of: each one subscribed, keep-all,
+# every message checked for gaps and for its publisher
+SUMMARY_TOPICS = (topics.GROUND_TRUTH, topics.ODOMETRY, topics.SETPOINT, topics.WRENCH,
+                  topics.FIN_COMMAND)
 
 
 def _stamp(msg) -> int:
@@ -58,7 +69,7 @@ class GraphMonitor(Node):
     """
 
     def __init__(self, expected: dict | None = None):
-        super().__init__('bringup_monitor')
+        super().__init__(MONITOR)
         self.publisher_check = ExpectedPublishers(self, expected or {})
         self.truth: dict = {}
         self.measured: dict = {}
@@ -73,19 +84,17 @@ class GraphMonitor(Node):
         self.last_truth_wall = time.monotonic()  # when the newest truth stamp arrived
         self.gaps: dict = {}                     # topic -> SequenceGaps
         self._watched: list = []
-        self._watch(Odometry, topics.GROUND_TRUTH, self._on_truth)
-        self._watch(Odometry, topics.ODOMETRY,
-                    lambda m: self.measured.setdefault(_stamp(m), _odom_row(m)))
-        self._watch(GuidanceSetpoint, topics.SETPOINT, self._on_setpoint)
-        self._watch(WrenchStamped, topics.WRENCH, self._on_wrench)
-        self._watch(FinCommand, topics.FIN_COMMAND, self._on_command)
+        handlers = {
+            topics.GROUND_TRUTH: (Odometry, self._on_truth),
+            topics.ODOMETRY: (Odometry,
+                              lambda m: self.measured.setdefault(_stamp(m), _odom_row(m))),
+            topics.SETPOINT: (GuidanceSetpoint, self._on_setpoint),
+            topics.WRENCH: (WrenchStamped, self._on_wrench),
+            topics.FIN_COMMAND: (FinCommand, self._on_command),
+        }
+        for topic in SUMMARY_TOPICS:
+            self._watch(handlers[topic][0], topic, handlers[topic][1])
         self.create_subscription(HelicalPath, topics.HELICAL_PATH, self._on_helix, qos.LATCHED)
-        # Subscribed so that the vehicle's wait for this monitor covers all its outputs,
-        # and for the publisher check on the pose and the efforts.
-        self._watch(PoseStamped, topics.POSE, lambda m: None)
-        self._watch(WrenchStamped, topics.APPLIED_WRENCH, lambda m: None)
-        for topic in (topics.SURGE_EFFORT, topics.HEADING_EFFORT, topics.DEPTH_EFFORT):
-            self._watch(WrenchStamped, topic, lambda m: None)
 
     def _watch(self, msg_type, topic: str, handle) -> None:
         gaps = self.gaps.setdefault(topic, SequenceGaps())

@@ -11,6 +11,7 @@ import os
 import tempfile
 
 from robcutt_bringup import compose
+from robcutt_bringup.graph_monitor import MONITOR, SUMMARY_TOPICS
 from robcutt_bringup.graph_nodes import NODES   # (name, package, executable), in start order
 from robcutt_bringup.processes import NodeProcess
 from robcutt_common import topics
@@ -45,11 +46,15 @@ def write_params(run_dir: str, scenario, node: str, extra: dict) -> str:
 def waited_subscribers(args, composed: bool = False) -> str:
     """Return the nodes the vehicle waits for before its first step.
 
-    That is ``node.wait_for_subscribers``: the monitor and the recorder on every output;
-    the markers node, in its own process, on the pose it draws (a short lockstep run is
-    over before late discovery ends).
+    That is ``node.wait_for_subscribers``: the monitor on the vehicle's outputs it
+    takes (those of ``graph_monitor.SUMMARY_TOPICS``), the recorder on every output; the
+    markers node, in its own process, on the pose it draws (a short lockstep run is over
+    before late discovery ends). ``composed``: the container's ``--wait-for-subscribers``,
+    node names only.
     """
-    waited = ['bringup_monitor'] + (['recorder'] if args.record else [])
+    monitor = '+'.join(t for t in SUMMARY_TOPICS if EXPECTED_PUBLISHERS.get(t) == 'vehicle')
+    waited = [MONITOR if composed else f'{MONITOR}:{monitor}']
+    waited += ['recorder'] if args.record else []
     if args.markers and not composed:
         waited.append(f'markers:{topics.POSE}')
     return ','.join(waited)

@@ -40,7 +40,7 @@ from robcutt_bringup.launch_plan import (EXPECTED_PUBLISHERS, make_processes, NO
                                          prepare_run, write_params)
 from robcutt_bringup.lifecycle_driver import bring_up, TransitionFailed
 from robcutt_bringup.run_options import add_run_arguments
-from robcutt_bringup.run_watch import drain, plain_spin, RunWatch
+from robcutt_bringup.run_watch import drain, plain_spin, report_foreign, RunWatch
 from robcutt_bringup.supervisor import (GraphSession, Interrupted, RECORDER_STOP_TIMEOUT,
                                         spin, STOP_GRACE, STOP_TIMEOUT, Supervisor)
 
@@ -85,6 +85,7 @@ def _supervise(args, scenario, session, supervisor) -> tuple:
             return 'node failed', failed
         outcome = watch.ended()
         if outcome is not None:
+            report_foreign(session.monitor)   # the graph once more, at the last step
             return outcome, None
         watch.tick()
 

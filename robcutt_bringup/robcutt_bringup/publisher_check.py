@@ -1,9 +1,14 @@
-"""Who may publish where: the launcher monitor's check of each message's publisher.
+"""Who may publish where: the launcher monitor's check of the publishers of a graph.
 
-On a topic with an expected publisher node, a message is used only if the graph names
-that node as its publisher (by the publisher's GID, :mod:`robcutt_ros.message_source`);
-a message from any other node is not used, and counted. A message whose publisher the
-graph does not name yet waits until it does (``resolve_pending``).
+Two levels. From the graph (``check_graph``, called periodically and once at the end of
+a run): every publisher of another node than the expected one, on every topic with an
+expected publisher, whether the monitor subscribes to it or not (the monitor takes only
+the topics its summary needs; the nodes that consume the others check them themselves).
+From the messages, on the topics the monitor subscribes to: a message is used only if
+the graph names the expected node as its publisher (by the publisher's GID,
+:mod:`robcutt_ros.message_source`); a message from any other node is not used, and
+counted. A message whose publisher the graph does not name yet waits until it does
+(``resolve_pending``).
 """
 from __future__ import annotations
 
@@ -77,7 +82,9 @@ class ExpectedPublishers:
         self.resolve_pending()
         new = []
         for full, expected in self.expected.items():
-            directory = self._directories.get(full) or PublisherDirectory(self.node, full)
+            directory = self._directories.get(full)
+            if directory is None:        # a topic not subscribed: from the graph alone
+                directory = self._directories[full] = PublisherDirectory(self.node, full)
             for owner in directory.publishers().values():
                 path = node_path(owner)
                 if path != expected and (full, path) not in self._reported:

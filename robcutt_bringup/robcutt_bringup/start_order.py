@@ -17,12 +17,13 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 
 from robcutt_bringup import cli_options as cli
 from robcutt_bringup.goal_client import start_goal
+from robcutt_bringup.graph_monitor import MONITOR
 from robcutt_bringup.graph_nodes import NODES
 from robcutt_bringup.lifecycle_driver import bring_up
 from robcutt_bringup.supervisor import Interrupted, spin
 from robcutt_common import topics
 
-OWN_NODES = {name for name, _, _ in NODES} | {'recorder', 'bringup_monitor', 'markers'}
+OWN_NODES = {name for name, _, _ in NODES} | {'recorder', MONITOR, 'markers'}
 
 
 def robcutt_nodes_on_domain(executor, monitor, wait: float = 3.5) -> list:
@@ -84,7 +85,7 @@ def wait_for_recorder(executor, monitor, namespace: str, started, timeout: float
     def ready() -> bool:
         names = [t for t, _ in monitor.get_topic_names_and_types()
                  if t.startswith(prefix) and not topic_or_service_is_hidden(t)]
-        published = [t for t in names if any(i.node_name != 'bringup_monitor' for i in
+        published = [t for t in names if any(i.node_name != MONITOR for i in
                                              monitor.get_publishers_info_by_topic(t))]
         return bool(published) and all(
             any(i.node_name == 'recorder' for i in monitor.get_subscriptions_info_by_topic(t))

@@ -124,3 +124,4 @@
       fin_command_publishers: fin_allocation  # nodes whose fin_command is applied ("" = any)
       on_foreign_publisher: safe  # another node publishes fin_command: safe (safe command) or ignore
       wait_for_subscribers: ""  # nodes (e.g. recorder) to subscribe to every output before step 0
+      applied_wrench_decimation: 1  # [steps] applied_wrench every n-th step, only while subscribed

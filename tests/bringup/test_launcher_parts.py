@@ -66,8 +66,10 @@ def test_plan_lockstep_with_recorder_and_markers(tmp_path):
     assert vehicle['node']['seed'] == 42 and vehicle['node']['clock_mode'] == 'lockstep'
     assert vehicle['node']['stop_at_target'] is True
     assert vehicle['node']['time_limit'] == 30.0
+    # the monitor on the vehicle's outputs of its summary, the recorder on every output
     assert vehicle['node']['wait_for_subscribers'] == \
-        f'bringup_monitor,recorder,markers:{topics.POSE}'
+        f'bringup_monitor:ground_truth+odometry,recorder,markers:{topics.POSE}'
+    assert launch_plan.waited_subscribers(args, composed=True) == 'bringup_monitor,recorder'
     assert _params(tmp_path / 'guidance.params.yaml')['use_sim_time'] is True
     mission = _params(tmp_path / 'path_generator.params.yaml')['mission']
     assert mission['landing_threshold'] == scenario.metrics.landing_threshold
@@ -88,7 +90,7 @@ def test_plan_realtime_runs_on_no_time_limit_in_the_graph(tmp_path):
     settings = _params(tmp_path / 'vehicle.params.yaml')['node']
     assert settings['stop_at_target'] is False and settings['time_limit'] == 0.0  # defaults
     assert settings['clock_mode'] == 'realtime'
-    assert settings['wait_for_subscribers'] == 'bringup_monitor'
+    assert settings['wait_for_subscribers'] == 'bringup_monitor:ground_truth+odometry'
     assert _params(tmp_path / 'guidance.params.yaml')['use_sim_time'] is False
 
 

@@ -3,7 +3,9 @@
 1. An intruder process publishes FinCommand (2 Hz left, -2 Hz right, stamped with the
    current sim time) at 60 Hz through a lockstep run with ``on_foreign_publisher =
    ignore``: the trajectory and the applied fin commands equal the in-process run's,
-   the vehicle's log names the intruder, the summary counts its dropped commands.
+   the vehicle's log names the intruder, the summary counts its dropped commands. It
+   also holds silent publishers on ``pose`` and ``surge/effort``, topics the launcher's
+   monitor does not subscribe to: the launcher names them from the graph.
 2. The default ``safe``: once an intruder appears, the vehicle applies the safe
    command (the poses are those of the plant stepped with the safe command from one
    step on), and says so.
@@ -35,15 +37,19 @@ from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
 pytestmark = pytest.mark.graph
 
 INTRUDER = textwrap.dedent('''
-    """Publishes a hostile FinCommand at 60 Hz, stamped with the newest /clock."""
+    """Publishes a hostile FinCommand at 60 Hz, stamped with the newest /clock; holds
+    a publisher that never publishes on each further topic (a pose or a wrench)."""
     import signal, sys, rclpy
     from rclpy.executors import SingleThreadedExecutor
+    from geometry_msgs.msg import PoseStamped, WrenchStamped
     from rosgraph_msgs.msg import Clock
     from robcutt_ros import qos
     from robcutt_msgs.msg import FinCommand
     rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     node = rclpy.create_node('intruder')
     pub = node.create_publisher(FinCommand, sys.argv[1], qos.CONTROL)
+    silent = [node.create_publisher(PoseStamped if t.endswith('/pose') else WrenchStamped,
+                                    t, qos.CONTROL) for t in sys.argv[2:]]
     clock = [None]
     node.create_subscription(Clock, '/clock', lambda m: clock.__setitem__(0, m.clock),
                              qos.CLOCK)
@@ -69,9 +75,9 @@ INTRUDER = textwrap.dedent('''
 ''')
 
 
-def _intruder(topic: str) -> subprocess.Popen:
-    proc = subprocess.Popen([sys.executable, '-c', INTRUDER, topic], stdout=subprocess.PIPE,
-                            text=True)
+def _intruder(topic: str, *silent: str) -> subprocess.Popen:
+    proc = subprocess.Popen([sys.executable, '-c', INTRUDER, topic, *silent],
+                            stdout=subprocess.PIPE, text=True)
     assert proc.stdout.readline().strip() == 'publishing'
     return proc
 
@@ -85,7 +91,7 @@ def _stop_intruder(proc) -> int:
 @pytest.mark.timeout(600)
 def test_an_intruder_on_fin_command_changes_nothing_and_is_named_and_counted(tmp_path):
     limit = '40'
-    intruder = _intruder('/robcutt/fin_command')
+    intruder = _intruder('/robcutt/fin_command', '/robcutt/pose', '/robcutt/surge/effort')
     try:
         graph = subprocess.run(
             [executable_path('robcutt_bringup', 'bringup'), '--scenario', 'paper_n1',
@@ -111,8 +117,14 @@ def test_an_intruder_on_fin_command_changes_nothing_and_is_named_and_counted(tmp
     summary = json.loads(graph.stdout)
     dropped = summary['foreign_messages']['/robcutt/fin_command']['/intruder']
     assert 60 <= dropped <= sent              # at 60 Hz for the run's wall time
-    assert summary['foreign_publishers']['/robcutt/fin_command'] == ['/intruder']
-    assert 'unexpected publisher on /robcutt/fin_command: /intruder' in graph.stderr
+    assert summary['foreign_publishers'] == {
+        t: ['/intruder'] for t in ('/robcutt/fin_command', '/robcutt/pose',
+                                   '/robcutt/surge/effort')}
+    for topic, owner in (('fin_command', 'fin_allocation'), ('pose', 'vehicle'),
+                         ('surge/effort', 'surge_controller')):
+        assert (f'unexpected publisher on /robcutt/{topic}: /intruder (only /robcutt/{owner} '
+                'should publish there)') in graph.stderr
+    assert list(summary['foreign_messages']) == ['/robcutt/fin_command']   # none elsewhere
     log = (tmp_path / 'run' / 'vehicle.log').read_text()
     assert '[ERROR]' in log and 'second publisher on /robcutt/fin_command: /intruder' in log
     assert "/robcutt/fin_command from /intruder, not from ['/robcutt/fin_allocation']: " \

@@ -86,3 +86,21 @@ def test_every_message_decodes_in_rosbags_and_mcap_ros2(bag):
         assert m.ros_msg is not None
         counts[m.channel.topic] = counts.get(m.channel.topic, 0) + 1
     assert counts == {k: v for k, v in expected.items() if v}
+
+
+def test_applied_wrench_is_recorded_at_every_step(bag):
+    """The vehicle publishes applied_wrench only while somebody subscribes; the recorder
+    does from the first step (the vehicle waits for it), so with the default decimation
+    (1) the bag has one per step: stamps k * h for every step k made."""
+    h = round(load_scenario('paper_n1').parameters['vehicle']['period'] * 1e9)
+
+    def stamps(topic: str) -> list:
+        return sorted({m.msg.header.stamp.sec * 10 ** 9 + m.msg.header.stamp.nanosec
+                       for m in read_messages(bag, topics=[topic])})
+    truth, wrench = stamps('/robcutt/ground_truth'), stamps('/robcutt/applied_wrench')
+    assert truth[0] == 0 and wrench[0] == h          # after the first step
+    # one per step, and the last truth's step too (a stop between the step and its
+    # state may leave one wrench more)
+    assert wrench == [k * h for k in range(1, len(wrench) + 1)]
+    assert len(truth) - 1 <= len(wrench) <= len(truth)
+    assert SIM_SECONDS * 1e9 <= wrench[-1]

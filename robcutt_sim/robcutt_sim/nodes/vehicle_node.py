@@ -31,6 +31,10 @@ topic is logged as an error, and while it is there ``node.on_foreign_publisher``
 what the fins do: ``safe`` (default) applies the safe command, ``ignore`` goes on with
 the allocation's commands.
 
+``applied_wrench`` (the fin forces and moment of each step, simulation only) is for
+diagnostics: it is published only while somebody subscribes (a recorder, ``ros2 topic
+echo``), at every ``node.applied_wrench_decimation``-th step; nothing in the chain reads it.
+
 Faults (``faults.*``, :mod:`robcutt_sim.faults`, off by default) act on what is published:
 a dropped pose is not published; a frozen tracker in ``hold`` mode re-publishes its last pose
 with its old stamp (lockstep then does not wait for an answer to it).
@@ -100,6 +104,9 @@ class VehicleNodeSettings:
                                       'the first step, so they miss nothing; NAME:OUTPUT'
                                       '[+OUTPUT...] waits only for those outputs (pose, '
                                       "odometry, ground_truth, applied_wrench) ('' = none)")
+    applied_wrench_decimation: int = param(1, 'publish applied_wrench (diagnostics only) at '
+                                           'every n-th step, and only while somebody '
+                                           'subscribes (1 = every step)', 'steps', min=1)
 
     def __post_init__(self):
         validate(self)
@@ -278,6 +285,15 @@ class VehicleNode(ManagedNode):
         self._publish_wrench()
 
     def _publish_wrench(self) -> None:
+        """Publish the applied fin forces of the step just made (diagnostics only).
+
+        Only while somebody subscribes, and only at every ``applied_wrench_decimation``-th
+        step (the stamp k * h with k a multiple of it): nothing on the control path reads
+        it.
+        """
+        if (self._steps % self.settings.applied_wrench_decimation
+                or self.pub_wrench.get_subscription_count() == 0):
+            return
         wrench = WrenchStamped()
         wrench.header.stamp.sec, wrench.header.stamp.nanosec = ns_to_stamp(self.stamp_ns())
         wrench.header.frame_id = topics.BODY_FRAME
