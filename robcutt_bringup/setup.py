@@ -35,6 +35,7 @@ setup(
             'bench_inprocess_speed = robcutt_bringup.bench.inprocess_speed:main',
             'bench_adrc_vs_pid = robcutt_bringup.bench.adrc_vs_pid:main',
             'bench_guidance_modes = robcutt_bringup.bench.guidance_modes:main',
+            'bench_fin_activity = robcutt_bringup.bench.fin_activity:main',
             'sweep = robcutt_bringup.bench.sweep:main',
             'stability = robcutt_bringup.stability:main',
             'calibrate = robcutt_bringup.calibrate:main',

@@ -128,6 +128,8 @@ def test_report_missing_bag_and_bad_options(tmp_path):
      'must be < 2*R_h'),
     ('bench_adrc_vs_pid', ['--seeds', 'x'], 'argument --seeds'),
     ('bench_inprocess_speed', ['--repeat', '0'], 'argument --repeat'),
+    ('bench_fin_activity', ['--noise-scales', '-1'], 'argument --noise-scales'),
+    ('bench_fin_activity', ['--freq-rates', '0'], 'argument --freq-rates'),
 ])
 def test_sweep_and_bench_bad_values(tmp_path, executable, args, needle):
     proc = run('robcutt_bringup', executable, *args, cwd=tmp_path, timeout=60)

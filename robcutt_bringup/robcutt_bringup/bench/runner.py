@@ -87,8 +87,11 @@ def algorithm_overrides(algorithm: str) -> list:
 
 
 def run_case(scenario: str, seed: int, overrides: Sequence[str] = (),
-             time_limit: float | None = None) -> dict:
+             time_limit: float | None = None, tuning: str | None = None) -> dict:
     """Run ``scenario`` in-process for ``seed`` with ``NODE.PARAM=VALUE`` overrides.
+
+    ``tuning`` names a file of ``robcutt_bringup/config/`` applied under the scenario
+    (``simulate --tuning``); None runs the package defaults.
 
     Returns the scenario's metrics flattened to one level: landed, landing_time_s,
     max/rms_error_after_landing_m, final_distance_m, reached, initial_error_m, for
@@ -98,11 +101,12 @@ def run_case(scenario: str, seed: int, overrides: Sequence[str] = (),
     limit, sim_time_s and wall_time_s. Deterministic for its arguments (but the wall
     time).
     """
-    sc = load_scenario(scenario, list(overrides), time_limit=time_limit)
+    sc = load_scenario(scenario, list(overrides), time_limit=time_limit, tuning=tuning)
     closed_loop.check_parameters(sc)
     result = closed_loop.run(sc, seed)
     m = result.metrics
-    out = {'scenario': sc.name, 'seed': int(seed), 'overrides': list(overrides)}
+    out = {'scenario': sc.name, 'seed': int(seed), 'overrides': list(overrides),
+           'tuning': tuning}
     for key in ('landed', 'landing_time_s', 'max_error_after_landing_m',
                 'rms_error_after_landing_m', 'final_distance_m', 'reached',
                 'initial_error_m'):
