@@ -9,6 +9,11 @@ The paper reports behaviour, not plant numbers (Sec. VI, Figs. 9-17). The target
 * mean surge speed after landing close to u_d (0.08 and 0.06 m/s);
 * fin deflection within +-30 deg (the fin driver clips it; checked, not scored).
 
+Printed beside the score, not scored: the share of the steps with the yaw moment at its
+limit and the worst share of the time after landing with the deflection at a limit. The
+paper's Sec. VI reports the deflection "fluctuated between -30 deg and 30 deg" under
+Table I, so time at the deflection limit is not a departure from the experiments to fit.
+
 The free parameters are those the paper's text does not fix and the open-model scaling
 cannot pin down within a factor of a few (each range is in ``config/vehicle.yaml``): the
 fin thrust lag, the fin frequency and deflection rate limits (the allocation's limiter
@@ -24,8 +29,10 @@ disturbances on the given seeds, in parallel processes; the residuals are relati
 and the score is sum(r^2), plus 10 per run that does not land, reach the target or keep the
 paper's maximum error after landing (the bounds are hard), plus 1 per run that exceeds
 0.15 m after first coming within 0.1 m (the smoothness of the approach, which the guidance
-decides more than the plant). The best candidate and every candidate's
-residuals are printed; the chosen values are written into ``config/vehicle.yaml`` by hand
+decides more than the plant), plus 10 per failing cell of the approach grid
+(``robcutt_bringup.approach_grid``: N = 0..5, both handednesses, seeds 1-3, the check
+``tests/bringup/test_approach.py`` holds the defaults to; ``--no-approach`` skips it).
+The best candidate and every candidate's residuals are printed; the chosen values are written into ``config/vehicle.yaml`` by hand
 (one fact, one place) and recorded in ``robcutt_bringup/doc/calibration.md``.
 """
 from __future__ import annotations
@@ -49,11 +56,12 @@ REENTRY_BOUND = 0.15         # [m] no excursion beyond this after first within .
 REENTRY_START = 0.10         # [m] ... this
 PENALTY = 10.0               # per run that misses a paper bound (lands, reaches, max error)
 ROUGH_PENALTY = 1.0          # per run whose landing is not smooth (re-entry beyond 0.15 m)
+APPROACH_PENALTY = 10.0      # per failing cell of the approach grid (a hard bound)
 
 #: The free parameters and the candidate values of the grid (within vehicle.yaml's ranges).
 GRID = {
     'vehicle.fins.thrust_lag': (0.05, 0.1),
-    'vehicle.fins.freq_rate_max': (2.5, 5.0),
+    'vehicle.fins.freq_rate_max': (2.5, 5.0, 10.0, 20.0),
     'vehicle.fins.deflection_rate_max': (math.radians(60.0), math.radians(120.0)),
     'noise': ('low', 'mid'),
 }
@@ -90,6 +98,10 @@ def run_metrics(args: tuple) -> dict:
     t = r.column('t')
     within = np.nonzero(err < REENTRY_START)[0]
     after_first = float(np.nanmax(err[within[0]:])) if within.size else None
+    limit = abs(float(sc.parameters['heading_controller']['effort_max']))
+    yaw_at_limit = float(np.mean(np.abs(r.column('tau_r')) >= limit - 1e-12))
+    after_landing = (m.get('fin_activity') or {}).get('after_landing') or {}
+    deflection_at_limit = (after_landing.get('deflection_rad') or {}).get('at_limit_fraction')
     mean_u = None
     if m['landed']:
         after = t >= m['landing_time_s']
@@ -100,6 +112,7 @@ def run_metrics(args: tuple) -> dict:
             'max_error_after_first_within_m': after_first,
             'initial_error_m': m['initial_error_m'], 'mean_u_after_landing': mean_u,
             'max_deflection_deg': float(np.degrees(np.nanmax(np.abs(r.column('deflection'))))),
+            'yaw_at_limit': yaw_at_limit, 'deflection_at_limit_after_landing': deflection_at_limit,
             'sim_time_s': r.sim_time_s}
 
 
@@ -132,6 +145,41 @@ def residuals(runs: list) -> tuple:
     return res, bad, rough, score
 
 
+def run_approach(args: tuple) -> dict:
+    """One run of the approach grid (in a worker process): its cell, seed and metrics."""
+    turns, hand, seed, overrides = args
+    from robcutt_bringup import approach_grid
+    m = approach_grid.run(turns, hand, seed, overrides)
+    return {'cell': (turns, hand), 'seed': seed, 'approach': m['approach'],
+            'landed': m['landed'], 'landing_time_s': m['landing_time_s']}
+
+
+def approach_failures(runs: list) -> list:
+    """Return the failing cells of a candidate's approach runs: [(cell, what it misses)]."""
+    from robcutt_bringup import approach_grid
+    by_cell: dict = {}
+    for r in runs:
+        by_cell.setdefault(tuple(r['cell']), []).append(r)
+    out = []
+    for cell, cell_runs in sorted(by_cell.items()):
+        misses = approach_grid.cell_failures(sorted(cell_runs, key=lambda r: r['seed']))
+        if misses:
+            out.append((cell, misses))
+    return out
+
+
+def activity(runs: list) -> tuple:
+    """Return the fin activity of a candidate's runs (printed, not scored).
+
+    (mean share of the steps with tau_r at its limit, worst share of the time after
+    landing with the deflection at a limit, or None).
+    """
+    yaw = float(np.mean([r['yaw_at_limit'] for r in runs]))
+    defl = [r['deflection_at_limit_after_landing'] for r in runs
+            if r['deflection_at_limit_after_landing'] is not None]
+    return yaw, (max(defl) if defl else None)
+
+
 def _fmt(value) -> str:
     return f'{value:.4g}' if isinstance(value, float) else str(value)
 
@@ -142,6 +190,8 @@ def build_parser() -> argparse.ArgumentParser:
                         metavar='SEED', help='seeds run per scenario and candidate')
     parser.add_argument('--workers', type=cli.positive_int, default=2,
                         help='parallel processes')
+    parser.add_argument('--no-approach', action='store_true',
+                        help='skip the approach grid (N = 0..5, both handednesses, seeds 1-3)')
     parser.add_argument('--json', metavar='PATH', help='also write every run and residual here')
     return parser
 
@@ -158,33 +208,54 @@ def main(argv=None) -> int:
             for seed in args.seeds:
                 jobs.append((name, seed, candidate_overrides(cand)))
                 owners.append(i)
+    approach_jobs, approach_owners = [], []
+    if not args.no_approach:
+        from robcutt_bringup import approach_grid
+        for i, cand in enumerate(candidates):
+            for turns, hand in approach_grid.cells():
+                for seed in approach_grid.SEEDS:
+                    approach_jobs.append((turns, hand, seed, candidate_overrides(cand)))
+                    approach_owners.append(i)
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        results = list(pool.map(run_metrics, jobs))
+        results = list(pool.map(run_metrics, jobs, chunksize=4))
+        approach = list(pool.map(run_approach, approach_jobs, chunksize=8))
     wall = time.perf_counter() - t0
     table = []
     for i, cand in enumerate(candidates):
         runs = [r for r, o in zip(results, owners) if o == i]
         res, bad, rough, score = residuals(runs)
-        table.append((score, i, cand, res, bad, rough, runs))
+        failing = approach_failures([r for r, o in zip(approach, approach_owners) if o == i])
+        score += APPROACH_PENALTY * len(failing)
+        table.append((score, i, cand, res, bad, rough, runs, failing))
     table.sort(key=lambda row: row[0])
     print(f'calibrate: {len(candidates)} candidates x {len(PAPER)} scenarios x seeds '
-          f'{args.seeds} = {len(jobs)} runs in {wall:.0f} s wall ({args.workers} workers), '
+          f'{args.seeds} = {len(jobs)} runs, + {len(approach_jobs)} approach-grid runs, '
+          f'in {wall:.0f} s wall ({args.workers} workers), '
           f'{time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}, {os.uname().nodename}')
     names = list(table[0][3])
     short = {k: k.split('.')[-1] for k in keys}
-    print(f"{'score':>7s} {'miss':>4s} {'rough':>5s}  " +
+    print(f"{'score':>7s} {'miss':>4s} {'rough':>5s} {'appr':>4s}  " +
           '  '.join(f'{short[k]:>19s}' for k in keys) + '  ' +
-          '  '.join(f'{n:>22s}' for n in names))
-    for score, _, cand, res, bad, rough, _ in table:
-        print(f'{score:7.3f} {bad:4d} {rough:5d}  ' +
+          '  '.join(f'{n:>22s}' for n in names) + f"  {'tau_r@lim':>9s}  {'theta_B@lim':>11s}")
+    for score, _, cand, res, bad, rough, runs, failing in table:
+        yaw, defl = activity(runs)
+        appr = '-' if args.no_approach else str(len(failing))
+        print(f'{score:7.3f} {bad:4d} {rough:5d} {appr:>4s}  ' +
               '  '.join(f'{_fmt(cand[k]):>19s}' for k in keys) +
-              '  ' + '  '.join(f'{res[n]:+22.3f}' for n in names))
+              '  ' + '  '.join(f'{res[n]:+22.3f}' for n in names) +
+              f"  {yaw:9.2f}  {'n/a' if defl is None else format(defl, '.2f'):>11s}")
     print("miss: runs that do not land, reach the target or keep the paper's max error; "
-          'rough: runs that exceed 0.15 m after first coming within 0.1 m')
+          'rough: runs that exceed 0.15 m after first coming within 0.1 m; '
+          'appr: failing cells of the approach grid (of 12); '
+          'tau_r@lim: share of the steps with the yaw moment at its limit (mean); '
+          'theta_B@lim: share of the time after landing with the deflection at a limit '
+          '(worst run); both printed, not scored')
     best = table[0]
     print('\nbest candidate: ' + ', '.join(f'{k} = {_fmt(v)}' for k, v in best[2].items()))
     print('its runs:')
+    for cell, misses in best[7]:
+        print(f'  approach cell N = {cell[0]} {cell[1]}: ' + '; '.join(misses))
     for r in best[6]:
         print(f"  {r['scenario']} seed {r['seed']}: landed {r['landed']} at "
               f"{r['landing_time_s']} s, max error after landing "
@@ -194,8 +265,8 @@ def main(argv=None) -> int:
     if args.json:
         with open(args.json, 'w') as f:
             json.dump([{'score': s, 'candidate': c, 'residuals': res, 'miss': b,
-                        'rough': ro, 'runs': runs} for s, _, c, res, b, ro, runs in table],
-                      f, indent=2)
+                        'rough': ro, 'approach_failures': fail, 'runs': runs}
+                       for s, _, c, res, b, ro, runs, fail in table], f, indent=2)
     return 0
 
 

@@ -63,3 +63,36 @@ def test_cli_rejects_bad_arguments(argv, needle, capsys):
         code = exc.code
     assert code == 2
     assert needle in capsys.readouterr().err
+
+
+def test_activity_is_the_mean_yaw_saturation_and_the_worst_deflection_share():
+    runs = [{'yaw_at_limit': 0.9, 'deflection_at_limit_after_landing': 0.3},
+            {'yaw_at_limit': 0.5, 'deflection_at_limit_after_landing': None},
+            {'yaw_at_limit': 0.1, 'deflection_at_limit_after_landing': 0.05}]
+    yaw, defl = cal.activity(runs)
+    assert yaw == pytest.approx(0.5)
+    assert defl == pytest.approx(0.3)
+    assert cal.activity(runs[1:2]) == (pytest.approx(0.5), None)
+
+
+def test_a_run_reports_its_yaw_saturation_and_deflection_at_the_limit():
+    r = cal.run_metrics(('paper_n1', 1, ['vehicle.fins.freq_rate_max=20.0',
+                                         'fin_allocation.freq_rate_max=20.0']
+                         + cal.candidate_overrides({'noise': 'low'})))
+    assert 0.0 <= r['yaw_at_limit'] <= 1.0
+    assert 0.0 <= r['deflection_at_limit_after_landing'] <= 1.0
+    assert r['landed'] and r['reached']
+
+
+def test_approach_failures_group_the_runs_by_cell():
+    def r(cell, seed, after, t):
+        return {'cell': cell, 'seed': seed, 'landed': True, 'landing_time_s': t,
+                'approach': {'within_m': 0.1, 'first_within_s': 20.0,
+                             'max_error_after_first_within_m': after}}
+    runs = [r((0, 'left'), s, 0.1, 27.0 + s) for s in (1, 2, 3)]
+    runs += [r((1, 'right'), s, 0.1, t) for s, t in ((1, 25.0), (2, 40.0), (3, 26.0))]
+    runs += [r((2, 'left'), s, 0.2 if s == 2 else 0.1, 27.0) for s in (1, 2, 3)]
+    failing = cal.approach_failures(runs)
+    assert [cell for cell, _ in failing] == [(1, 'right'), (2, 'left')]
+    assert 'spread 15.00 s' in failing[0][1][0]
+    assert '0.200 m after first within' in failing[1][1][0]
