@@ -4,8 +4,9 @@
 # Each value: [unit] value, (plausible range), source or derivation. The plant is an
 # estimate scaled from open small-vehicle models (Fossen's REMUS 100, published BlueROV2 and
 # VideoRay identifications, Lamb's added-mass factors; the paper's refs [24], [25], [27] are
-# not public). Values marked CALIBRATED were chosen by `calibrate` (robcutt_bringup.calibrate)
-# within their range so that Table I reproduces the paper's two experiments; the record is
+# not public). Values marked CALIBRATED were chosen by a run of `calibrate`
+# (robcutt_bringup.calibrate) within their range so that Table I reproduces the paper's two
+# experiments; the record, and how the latest fit ranks them, is
 # robcutt_bringup/doc/calibration.md.
 # Not written here: period, the control period h of Sec. VI (robcutt_common.control_rate,
 # or the scenario's period), and command_timeout (5 periods).
