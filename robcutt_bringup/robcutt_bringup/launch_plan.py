@@ -3,6 +3,12 @@
 Each node gets its scenario parameters in ``<run-dir>/<node>.params.yaml`` (what a
 ``ros2 run ... --params-file`` would read) and starts unconfigured
 (``autostart:=false``): the launcher drives the lifecycle itself (start_order).
+
+Time in lockstep: the vehicle publishes ``/clock``; it reaches only the nodes that need
+the sim clock: the path generator (its action server, ``graph_nodes``) and the recorder
+(it records ``/clock`` and stamps the bag on sim time). The guidance, the controllers,
+the allocation and the markers run on their input stamps (``node.time_source`` stamps,
+``use_sim_time`` false).
 """
 from __future__ import annotations
 
@@ -11,11 +17,12 @@ import os
 import tempfile
 
 from robcutt_bringup import compose
-from robcutt_bringup.graph_nodes import NODES   # (name, package, executable), in start order
+from robcutt_bringup.graph_nodes import GRAPH, NODES, SIM_TIME, STAMPS   # in start order
 from robcutt_bringup.processes import NodeProcess
 from robcutt_common import topics
 from robcutt_guidance.helix import PathGeneratorParams
 from robcutt_guidance.mission import LandingRule
+from robcutt_ros import time_source
 import yaml
 
 # topic -> the one node that publishes it; another publisher is an ERROR (the vehicle's
@@ -67,6 +74,18 @@ def _vehicle_settings(args, scenario, seed: int) -> dict:
     return settings
 
 
+def _time_settings(lockstep: bool, lockstep_time: str, node_settings: dict) -> dict:
+    """Return the ``use_sim_time`` and ``node`` parameters of a node's time.
+
+    ``lockstep_time`` is its ``GraphNode.lockstep_time``; ``node_settings`` its other
+    ``node.*`` parameters. Real time: the node clock (wall time) for every node.
+    """
+    if lockstep and lockstep_time == STAMPS:
+        return {'use_sim_time': False,
+                'node': dict(node_settings, time_source=time_source.STAMPS)}
+    return {'use_sim_time': lockstep and lockstep_time == SIM_TIME}
+
+
 def _node_ros_args(namespace: str, name: str, params: str) -> list:
     return ['-r', f'__ns:=/{namespace}', '-r', f'__node:={name}', '--params-file', params,
             '-p', 'autostart:=false']
@@ -74,7 +93,8 @@ def _node_ros_args(namespace: str, name: str, params: str) -> list:
 
 def _markers_process(args, scenario, run_dir: str) -> NodeProcess:
     # the circles it draws are the guidance's and the path generator's parameters
-    extra = {'use_sim_time': args.clock == 'lockstep',
+    # its only "now" is the stamp of its diagnostics: no /clock needed
+    extra = {**_time_settings(args.clock == 'lockstep', STAMPS, {}),
              **{k: v for k, v in scenario.algorithm_parameters('guidance').items()
                 if k in ('lookahead', 'goal_tolerance')},
              'sample_spacing': scenario.algorithm_parameters('path_generator').get(
@@ -100,8 +120,9 @@ def make_processes(args, scenario, seed: int, run_dir: str) -> tuple:
     """Return (the nodes in start order, the vehicle last; the recorder or None)."""
     lockstep = args.clock == 'lockstep'
     nodes = []
-    for name, package, exe in NODES:
-        extra = {'use_sim_time': lockstep and name != 'vehicle'}
+    for node in GRAPH:
+        name, package, exe = node.name, node.package, node.executable
+        extra = _time_settings(lockstep, node.lockstep_time, scenario.node_settings(name))
         if name == 'path_generator':   # the FollowHelix result's landing rule
             extra['mission'] = {f.name: getattr(scenario.metrics, f.name)
                                 for f in dataclasses.fields(LandingRule)}
@@ -120,13 +141,16 @@ def make_processes(args, scenario, seed: int, run_dir: str) -> tuple:
 def prepare_run(args, scenario, seed: int) -> tuple:
     """Return (run_dir, nodes, recorder): the run folder and the processes to start.
 
-    The folder is ``--run-dir`` or a new temporary one; with ``--compose`` the nodes are
-    one container.
+    The folder is ``--run-dir`` or a new temporary one; with ``--compose`` the graph's
+    nodes are one container, started last, after the nodes it cannot compose (the
+    markers) in their own processes.
     """
     run_dir = args.run_dir or tempfile.mkdtemp(prefix=f'robcutt-{scenario.name}-')
     os.makedirs(run_dir, exist_ok=True)
     nodes, recorder = make_processes(args, scenario, seed, run_dir)
     if args.compose:
-        nodes = [compose.container_process(nodes, args.namespace, run_dir,
-                                           waited_subscribers(args, composed=True))]
+        composed = [p for p in nodes if p.name in compose.COMPONENTS]
+        nodes = [p for p in nodes if p.name not in compose.COMPONENTS] + [
+            compose.container_process(composed, args.namespace, run_dir,
+                                      waited_subscribers(args, composed=True))]
     return run_dir, nodes, recorder

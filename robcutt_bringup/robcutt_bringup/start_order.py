@@ -136,8 +136,12 @@ def start_graph(args, session, nodes: list, recorder, supervisor) -> None:
     for p in ([recorder] if recorder else []) + nodes[:-1]:
         supervisor.start(p)
     if not args.manual_lifecycle and not args.compose:
-        # (a container configures and activates its nodes itself: compose.py)
         _bring_up_chain(args, session, nodes[:-1], recorder, supervisor)
+    elif not args.manual_lifecycle and nodes[:-1]:
+        # a container configures and activates its nodes itself (compose.py); the nodes
+        # beside it (the markers) are driven here
+        bring_up(session.executor, session.lifecycle, nodes[:-1], supervisor.say,
+                 supervisor.started)
     supervisor.start(nodes[-1], write_pids=False)
     if args.manual_lifecycle:
         print(f'bringup: --manual-lifecycle: every node is unconfigured; drive them with '

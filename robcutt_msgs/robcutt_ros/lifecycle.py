@@ -25,6 +25,15 @@ paused simulation does not silence it), the node publishes one
 ``diagnostic_msgs/DiagnosticArray`` on ``/diagnostics`` with the status of
 :func:`robcutt_common.diagnostics.status` on what ``health()`` reports.
 
+Time: a node whose class sets ``TIME_FROM_STAMPS`` (an event-driven node) declares
+``node.time_source`` (read-only; :mod:`robcutt_ros.time_source`): ``clock``, the node
+clock, or ``stamps``, the newest stamp of the inputs it notes (:meth:`note_input`). Its
+"now" is :meth:`ManagedNode.now_ns`, for the stale-input checks, :meth:`input_age` and
+the stamp of its diagnostics; a check for inputs gone stale is made with
+:meth:`ManagedNode.create_stale_watchdog`, a timer on the node clock or, in stamps mode,
+a call whenever the input stamps move the time forward. Every other node runs on its
+clock.
+
 No state is global: several managed nodes can be built in one process and spun on one
 executor.
 """
@@ -32,14 +41,17 @@ from __future__ import annotations
 
 from typing import Callable
 
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 
 from robcutt_common import diagnostics, topics
-from robcutt_common.conversions import stamp_to_ns
+from robcutt_common.conversions import ns_to_stamp, stamp_to_ns
+from robcutt_ros import time_source
 
 AUTOSTART = 'autostart'
 RCLError = _rclpy.RCLError
@@ -60,6 +72,7 @@ class ManagedNode(LifecycleNode):
     """A lifecycle node whose entities are made in ``configure()`` and gated by activity."""
 
     TASK = 'robcutt node'     # the "<task>" of the diagnostic status name
+    TIME_FROM_STAMPS = False  # offers node.time_source (an event-driven node)
 
     def __init__(self, node_name: str, **kwargs):
         super().__init__(node_name, **kwargs)
@@ -70,6 +83,13 @@ class ManagedNode(LifecycleNode):
         self.declare_parameter(AUTOSTART, True, ParameterDescriptor(
             description='configure and activate at start-up (a standalone ros2 run); the '
             'launcher sets it false and drives the lifecycle transitions', read_only=True))
+        self.time_source = time_source.CLOCK
+        self.stamp_clock: time_source.StampClock | None = None   # the time in stamps mode
+        self._on_time_advance: list = []        # stale watchdogs in stamps mode
+        if self.TIME_FROM_STAMPS:
+            self.time_source = self._declare_time_source()
+            if self.time_source == time_source.STAMPS:
+                self.stamp_clock = time_source.StampClock()
         # rclpy lets a transition that is invalid in the current state (a second
         # `configure`, a re-sent request) raise out of the service callback and end the
         # process; answer it with success = false instead.
@@ -82,6 +102,51 @@ class ManagedNode(LifecycleNode):
         self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_timer(diagnostics.PERIOD, self.publish_diagnostics,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def _declare_time_source(self) -> str:
+        """Declare ``node.time_source``; ValueError naming it for a bad value (exit 2)."""
+        try:
+            value = self.declare_parameter(time_source.PARAMETER, time_source.CLOCK,
+                                           ParameterDescriptor(
+                                               description=time_source.DESCRIPTION,
+                                               additional_constraints='one of '
+                                               f'{list(time_source.TIME_SOURCES)}',
+                                               read_only=True)).value
+        except (InvalidParameterTypeException, InvalidParameterValueException):
+            override = getattr(self, '_parameter_overrides', {}).get(time_source.PARAMETER)
+            value = None if override is None else override.value
+        return time_source.check_time_source(value)
+
+    # -- time ------------------------------------------------------------------------------
+    def now_ns(self) -> int:
+        """Return "now" [ns] of the node's time source.
+
+        The node clock, or in stamps mode the newest input stamp (0 before any, as a sim
+        clock reads before the first ``/clock``).
+        """
+        if self.stamp_clock is None:
+            return self.get_clock().now().nanoseconds
+        now = self.stamp_clock.now_ns
+        return 0 if now is None else now
+
+    def now_msg(self) -> Time:
+        """Return :meth:`now_ns` as a ``builtin_interfaces/Time``."""
+        sec, nanosec = ns_to_stamp(self.now_ns())
+        return Time(sec=sec, nanosec=nanosec)
+
+    def create_stale_watchdog(self, period: float, callback: Callable[[], None]):
+        """Run ``callback``, a check for inputs gone stale, while the node is active.
+
+        On the node clock: a timer of ``period`` [s]. In stamps mode time moves only with
+        the input stamps, so an input can only go stale when a newer stamp arrives: the
+        check runs then, each time :meth:`note_input` moves the time forward, and
+        ``period`` is not used.
+        """
+        if self.stamp_clock is None:
+            return self.create_timer(period, callback)
+        self._on_time_advance.append(callback)
+        self.track(lambda: self._on_time_advance.remove(callback))
+        return None
 
     def _change_state_or_refuse(self, request, response):
         try:
@@ -99,22 +164,33 @@ class ManagedNode(LifecycleNode):
         return self._state_machine.current_state[1]
 
     def note_input(self, msg) -> int:
-        """Return the header stamp [ns] of input ``msg``, and keep the newest so far.
+        """Return the header stamp [ns] of input ``msg``, and note it (:meth:`note_stamp`)."""
+        return self.note_stamp(stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec))
 
-        It is kept in ``newest_input``, for :meth:`input_age`; a node resets it to None in
-        cleanup.
+    def note_stamp(self, stamp: int) -> int:
+        """Note the stamp [ns] of an input and return it.
+
+        The newest so far is kept in ``newest_input``, for :meth:`input_age` (a node
+        resets it to None in cleanup); in stamps mode it is the node's time, and a move
+        forward runs the stale watchdogs.
         """
-        stamp = stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec)
         newest = getattr(self, 'newest_input', None)
         self.newest_input = stamp if newest is None else max(stamp, newest)
+        if self.stamp_clock is not None and self.stamp_clock.observe(stamp) and self.active:
+            for check in list(self._on_time_advance):
+                check()
         return stamp
 
     def input_age(self) -> float | None:
-        """Return the age [s] on the node clock of the newest input; None before any."""
+        """Return the age [s] of the newest input at :meth:`now_ns`; None before any.
+
+        In stamps mode the newest input is "now", so its age is 0: staleness shows there
+        in the node's safe output, which compares the stamps it joins with "now".
+        """
         newest = getattr(self, 'newest_input', None)
         if newest is None:
             return None
-        return (self.get_clock().now().nanoseconds - newest) * 1e-9
+        return (self.now_ns() - newest) * 1e-9
 
     def health(self, h: diagnostics.Health) -> None:
         """Fill in what the node knows (called in every state, once per report)."""
@@ -125,6 +201,8 @@ class ManagedNode(LifecycleNode):
         if h.state in ('inactive', 'active'):
             self.health(h)
             h.extra_publishers = self.extra_publishers()
+            if self.TIME_FROM_STAMPS:
+                h.values['time source'] = self.time_source
         else:       # nothing made, nothing commanded
             h.safe, h.safe_reason = True, f'{h.state}: nothing is commanded'
 
@@ -155,7 +233,7 @@ class ManagedNode(LifecycleNode):
 
     def publish_diagnostics(self) -> None:
         msg = DiagnosticArray()
-        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.header.stamp = self.now_msg()
         msg.status = [self.diagnostic_status()]
         self._diagnostics.publish(msg)
 
@@ -253,6 +331,8 @@ class ManagedNode(LifecycleNode):
     def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
         self.cleanup()
         self._destroy_configured()
+        if self.stamp_clock is not None:    # the next run's stamps may start again at 0
+            self.stamp_clock.reset()
         self.get_logger().info('cleaned up: unconfigured')
         return TransitionCallbackReturn.SUCCESS
 

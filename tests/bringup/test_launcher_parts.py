@@ -68,7 +68,18 @@ def test_plan_lockstep_with_recorder_and_markers(tmp_path):
     assert vehicle['node']['time_limit'] == 30.0
     assert vehicle['node']['wait_for_subscribers'] == \
         f'bringup_monitor,recorder,markers:{topics.POSE}'
-    assert _params(tmp_path / 'guidance.params.yaml')['use_sim_time'] is True
+    # /clock only where the sim clock is needed: the path generator, the recorder; the
+    # event-driven nodes and the markers run on their input stamps
+    for name in ('guidance', 'surge_controller', 'heading_controller', 'depth_controller',
+                 'fin_allocation', 'markers'):
+        params = _params(tmp_path / f'{name}.params.yaml')
+        assert params['use_sim_time'] is False and \
+            params['node']['time_source'] == 'stamps', name
+    guidance = _params(tmp_path / 'guidance.params.yaml')['node']
+    assert guidance['stale_timeout'] == scenario.node_settings('guidance')['stale_timeout']
+    path_generator = _params(tmp_path / 'path_generator.params.yaml')
+    assert path_generator['use_sim_time'] is True
+    assert 'time_source' not in path_generator.get('node', {})
     mission = _params(tmp_path / 'path_generator.params.yaml')['mission']
     assert mission['landing_threshold'] == scenario.metrics.landing_threshold
     markers = _params(tmp_path / 'markers.params.yaml')
@@ -89,7 +100,25 @@ def test_plan_realtime_runs_on_no_time_limit_in_the_graph(tmp_path):
     assert settings['stop_at_target'] is False and settings['time_limit'] == 0.0  # defaults
     assert settings['clock_mode'] == 'realtime'
     assert settings['wait_for_subscribers'] == 'bringup_monitor'
-    assert _params(tmp_path / 'guidance.params.yaml')['use_sim_time'] is False
+    for name in ('guidance', 'fin_allocation', 'path_generator'):
+        params = _params(tmp_path / f'{name}.params.yaml')
+        assert params['use_sim_time'] is False, name
+        assert 'time_source' not in params.get('node', {}), name     # the node clock
+
+
+def test_plan_composed_with_markers_keeps_the_markers_beside_the_container(tmp_path):
+    args = _args('--compose', '--markers', '--run-dir', str(tmp_path))
+    scenario, _ = launch_args.check(args)
+    _, nodes, _ = launch_plan.prepare_run(args, scenario, 1)
+    assert [p.name for p in nodes] == ['markers', 'container']    # the container last
+    container = nodes[-1]
+    assert container.arguments[:len(launch_plan.NODES)] == [n for n, _, _ in launch_plan.NODES]
+    with open(tmp_path / 'container.params.yaml') as f:
+        combined = yaml.safe_load(f)
+    assert '/robcutt/markers' not in combined
+    guidance = combined['/robcutt/guidance']['ros__parameters']
+    assert guidance['use_sim_time'] is False and guidance['node']['time_source'] == 'stamps'
+    assert combined['/robcutt/path_generator']['ros__parameters']['use_sim_time'] is True
 
 
 # --- supervisor: restart policy, pids.json, the stop flag ---

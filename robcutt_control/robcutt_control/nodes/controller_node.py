@@ -17,7 +17,10 @@ stamp the node runs one update of its pure controller and publishes
 
 The step around the control law is :class:`robcutt_control.channel.ControllerStep`, the
 one the in-process loop calls. Freshness: an input older than ``node.stale_timeout``
-(node clock) gives no effort but a ControllerState with ``safe`` set; when fresh input
+gives no effort but a ControllerState with ``safe`` set. Older at "now" of
+``node.time_source`` (:mod:`robcutt_ros.time_source`): the node clock (default), or with
+``stamps`` the newest stamp of the setpoints and odometry received (a setpoint whose
+stamp lags the newest odometry by more than the timeout is stale). When fresh input
 returns, the controller restarts from the current measurement (ADRC: the ESO and TD, so
 the effort does not jump; PID: the integral and the rate filter are zeroed). A lost
 sample is bridged (the controller advances through the gap). Non-finite inputs are
@@ -91,6 +94,8 @@ class ControllerNode(ManagedNode):
     restarts the controller from the next measurement (its observer did not see the time it was
     inactive); cleanup forgets the run.
     """
+
+    TIME_FROM_STAMPS = True
 
     def __init__(self, channel: Channel, **kwargs):
         super().__init__(channel.node_name, **kwargs)
@@ -169,8 +174,7 @@ class ControllerNode(ManagedNode):
         setpoint, odom = inputs['setpoint'], inputs['odometry']
         reference = self.channel.reference(setpoint)
         measurement = self.channel.measurement(odom)
-        effort = self.step.update(stamp, reference, measurement,
-                                  self.get_clock().now().nanoseconds)
+        effort = self.step.update(stamp, reference, measurement, self.now_ns())
         if self.step.outcome is Outcome.DROPPED:
             self.get_logger().warning('non-finite input dropped', throttle_duration_sec=1.0)
             return

@@ -10,6 +10,14 @@ The step (freshness, safe command, rate limits) is
 calls. Safety: a non-finite value never reaches ``fin_command``. Efforts older than
 ``node.stale_timeout`` give the safe command (zero frequency, neutral deflection,
 ``MODE_SAFE``), and so does a watchdog when no fresh efforts arrived for that long.
+Older at "now" of ``node.time_source`` (:mod:`robcutt_ros.time_source`): the node clock
+(default; the watchdog is then a timer of half the timeout), or with ``stamps`` the
+newest effort stamp received. In stamps mode the watchdog runs whenever that stamp moves
+forward: the safe command, stamped with it, once the efforts of newer poses go on
+arriving (e.g. from two controllers) while no stamp has been complete for longer than
+the timeout. If every effort stops, time stops with them; in lockstep the vehicle then
+does not step on before its ``node.lockstep_timeout``, and its fin driver's own watchdog
+(``command_timeout``) makes the fins safe, as in the in-process loop.
 Every other command changes at most at the fins' rate limits (``freq_rate_max``,
 ``deflection_rate_max``; ``allocation/rate_limit.py``), so after the safe command, or a
 controller restart, the fins ramp back instead of stepping. While ``mission/active``
@@ -54,6 +62,8 @@ class FinAllocationNode(ManagedNode):
     command; after activation the first command ramps up at the rate limits, as at start-up.
     """
 
+    TIME_FROM_STAMPS = True
+
     def __init__(self, **kwargs):
         super().__init__('fin_allocation', **kwargs)
 
@@ -81,7 +91,7 @@ class FinAllocationNode(ManagedNode):
                                      lambda m, n=name: self._input(n, m), qos.CONTROL)
         self.create_subscription(Bool, topics.MISSION_ACTIVE, self._on_mission_active,
                                  qos.LATCHED, while_inactive=True)
-        self.create_timer(self.settings.stale_timeout / 2.0, self._watchdog)
+        self.create_stale_watchdog(self.settings.stale_timeout / 2.0, self._watchdog)
 
     def _on_mission_active(self, msg: Bool) -> None:
         if msg.data != self.mission_active:
@@ -120,8 +130,7 @@ class FinAllocationNode(ManagedNode):
         tau_r = inputs['heading'].wrench.torque.z
         tau_w = inputs['depth'].wrench.force.z
         previous = self.step.last
-        out = self.step.update(stamp, tau_u, tau_r, tau_w,
-                               self.get_clock().now().nanoseconds, self.mission_active)
+        out = self.step.update(stamp, tau_u, tau_r, tau_w, self.now_ns(), self.mission_active)
         if out is None:
             self.get_logger().warning('non-finite effort dropped', throttle_duration_sec=1.0)
             return
@@ -149,7 +158,7 @@ class FinAllocationNode(ManagedNode):
 
     def _watchdog(self) -> None:
         """No fresh efforts for stale_timeout: command the safe fins once."""
-        out = self.step.watchdog(self.get_clock().now().nanoseconds)
+        out = self.step.watchdog(self.now_ns())
         if out is not None:
             self.get_logger().warning('no fresh efforts: safe fin command')
             self._publish(out)

@@ -12,7 +12,9 @@ For every pose on ``pose`` it publishes one ``robcutt_msgs/GuidanceSetpoint`` on
 change (``ros2 param set``) takes effect from the current position, keeping the
 progress; a lookahead that does not fit the current helix is rejected. A pose with a
 non-finite value is dropped; an out-of-order stamp is ignored; a repeat of the last
-stamp re-sends the last setpoint.
+stamp re-sends the last setpoint. The pose age on ``/diagnostics`` is taken at "now" of
+``node.time_source`` (:mod:`robcutt_ros.time_source`): the node clock (default) or the
+newest pose stamp (``stamps``).
 """
 from __future__ import annotations
 
@@ -45,6 +47,7 @@ class GuidanceNode(ManagedNode):
     """
 
     TASK = 'LOS guidance'
+    TIME_FROM_STAMPS = True
 
     def __init__(self, **kwargs):
         super().__init__('guidance', **kwargs)
@@ -56,12 +59,11 @@ class GuidanceNode(ManagedNode):
         self.path_surge_speed = 0.0    # u_d of the current path [m/s]; 0 = the parameter
         self.last_stamp: int | None = None
         self.last_setpoint: GuidanceSetpoint | None = None
-        self.newest_pose = None     # stamp of the newest pose [ns]
+        self.newest_input = None     # stamp of the newest finite pose [ns]
         self.dropped = 0
 
     def health(self, h) -> None:
-        if self.newest_pose is not None:
-            h.input_age = (self.get_clock().now().nanoseconds - self.newest_pose) * 1e-9
+        h.input_age = self.input_age()
         h.stale_timeout, h.acts_on_input = self.settings.stale_timeout, False
         h.dropped = self.dropped
         h.values['helix'] = self.helix is not None
@@ -129,7 +131,7 @@ class GuidanceNode(ManagedNode):
             self.get_logger().warning('non-finite pose dropped', throttle_duration_sec=1.0)
             self.dropped += 1
             return
-        self.newest_pose = stamp if self.newest_pose is None else max(stamp, self.newest_pose)
+        self.note_stamp(stamp)
         if self.guidance is None:
             self.get_logger().warning('no helical path yet: pose ignored',
                                       throttle_duration_sec=2.0)

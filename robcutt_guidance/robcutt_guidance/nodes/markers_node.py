@@ -12,7 +12,9 @@ publishes ``visualization_msgs/MarkerArray``:
 The geometry is ``robcutt_guidance.markers``; this node only fills the messages. Frame:
 the messages' own ``header.frame_id`` (``world_ned``). Parameters: ``lookahead`` and
 ``goal_tolerance`` (as the guidance's, read from guidance.yaml) and ``sample_spacing``
-(as the path generator's).
+(as the path generator's), and ``node.time_source`` (:mod:`robcutt_ros.time_source`):
+the stamp of its ``/diagnostics`` from the node clock (``clock``, default) or the newest
+pose or setpoint stamp (``stamps``, no ``/clock`` needed in lockstep).
 """
 from __future__ import annotations
 
@@ -21,13 +23,13 @@ import dataclasses
 from builtin_interfaces.msg import Duration as DurationMsg
 from geometry_msgs.msg import Point, PoseStamped
 from robcutt_common import topics
-from robcutt_common.conversions import quaternion_to_yaw, stamp_to_ns
+from robcutt_common.conversions import quaternion_to_yaw
 from robcutt_common.spec import field_doc
 from robcutt_common.stamp_join import StampJoin
 from robcutt_guidance import markers
 from robcutt_guidance.helix_msg import read_helix
 from robcutt_msgs.msg import GuidanceSetpoint, HelicalPath
-from robcutt_ros import qos
+from robcutt_ros import qos, time_source
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.node_main import command_line, run_node
 from robcutt_ros.ros_params import log_summary, ParameterBinding
@@ -80,6 +82,7 @@ class MarkersNode(ManagedNode):
     """
 
     TASK = 'RViz markers'
+    TIME_FROM_STAMPS = True
 
     def __init__(self, **kwargs):
         super().__init__('markers', **kwargs)
@@ -104,6 +107,7 @@ class MarkersNode(ManagedNode):
 
     def cleanup(self) -> None:
         self.helix_msg = None
+        self.newest_input = None
 
     def _on_params(self, params: markers.MarkerParams) -> None:
         self.params = params
@@ -122,12 +126,10 @@ class MarkersNode(ManagedNode):
                                            msg.header, clear_first=True))
 
     def _on_pose(self, msg: PoseStamped) -> None:
-        self.join.add('pose', stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec),
-                      msg)
+        self.join.add('pose', self.note_input(msg), msg)
 
     def _on_setpoint(self, msg: GuidanceSetpoint) -> None:
-        self.join.add('setpoint',
-                      stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec), msg)
+        self.join.add('setpoint', self.note_input(msg), msg)
 
     def _on_joined(self, stamp: int, inputs: dict) -> None:
         pose, setpoint = inputs['pose'], inputs['setpoint']
@@ -148,6 +150,7 @@ def parameters_help() -> str:
     defaults = markers.MarkerParams()
     lines = [f'  {f.name} = {getattr(defaults, f.name)}: {field_doc(f)}'
              for f in dataclasses.fields(markers.MarkerParams)]
+    lines.append(f'  {time_source.PARAMETER} = {time_source.CLOCK}: {time_source.DESCRIPTION}')
     return ('parameters (ROS 2; lookahead and goal_tolerance as in guidance.yaml,\n'
             'sample_spacing as in path_generator.yaml; set with --ros-args -p NAME:=VALUE\n'
             'or --params-file FILE):\n' + '\n'.join(lines))
