@@ -66,3 +66,5 @@ GRAPH = (
 
 # (name, package, executable) in start order: the launcher's view of GRAPH
 NODES = tuple((n.name, n.package, n.executable) for n in GRAPH)
+# name -> GraphNode.lockstep_time
+LOCKSTEP_TIME = {n.name: n.lockstep_time for n in GRAPH}

@@ -17,7 +17,8 @@ import os
 import tempfile
 
 from robcutt_bringup import compose
-from robcutt_bringup.graph_nodes import GRAPH, NODES, SIM_TIME, STAMPS   # in start order
+# NODES: (name, package, executable), in start order
+from robcutt_bringup.graph_nodes import LOCKSTEP_TIME, NODES, SIM_TIME, STAMPS
 from robcutt_bringup.processes import NodeProcess
 from robcutt_common import topics
 from robcutt_guidance.helix import PathGeneratorParams
@@ -120,9 +121,8 @@ def make_processes(args, scenario, seed: int, run_dir: str) -> tuple:
     """Return (the nodes in start order, the vehicle last; the recorder or None)."""
     lockstep = args.clock == 'lockstep'
     nodes = []
-    for node in GRAPH:
-        name, package, exe = node.name, node.package, node.executable
-        extra = _time_settings(lockstep, node.lockstep_time, scenario.node_settings(name))
+    for name, package, exe in NODES:
+        extra = _time_settings(lockstep, LOCKSTEP_TIME[name], scenario.node_settings(name))
         if name == 'path_generator':   # the FollowHelix result's landing rule
             extra['mission'] = {f.name: getattr(scenario.metrics, f.name)
                                 for f in dataclasses.fields(LandingRule)}
