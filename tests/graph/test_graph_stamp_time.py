@@ -202,6 +202,8 @@ def test_in_lockstep_the_clock_reaches_only_the_nodes_that_need_it(probe, tmp_pa
         [executable_path('robcutt_bringup', 'bringup'), '--quiet', '--scenario', 'paper_n2',
          '--clock', 'lockstep', '--record', str(tmp_path / 'bag'),
          '--markers', '--run-dir', str(run_dir), *launcher_domain(),
+         # the nodes of the tests above may still be in the domain's discovery data
+         '--allow-shared-domain',
          *(['--compose'] if compose else [])],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -223,9 +225,11 @@ def test_in_lockstep_the_clock_reaches_only_the_nodes_that_need_it(probe, tmp_pa
         assert probe.spin_until(lambda: _clock_subscribers(probe) == expected, 30,
                                 [launcher]), _clock_subscribers(probe)
     finally:
-        launcher.send_signal(signal.SIGINT)
+        if launcher.poll() is None:
+            launcher.send_signal(signal.SIGINT)
         try:
-            launcher.communicate(timeout=30)
+            _, err = launcher.communicate(timeout=30)
+            print(err[-3000:])          # shown when the test fails
         finally:
             if launcher.poll() is None:
                 launcher.kill()
