@@ -32,8 +32,9 @@ paper's maximum error after landing (the bounds are hard), plus 1 per run that e
 decides more than the plant), plus 10 per failing cell of the approach grid
 (``robcutt_bringup.approach_grid``: N = 0..5, both handednesses, seeds 1-3, the check
 ``tests/bringup/test_approach.py`` holds the defaults to; ``--no-approach`` skips it).
-The best candidate and every candidate's residuals are printed; the chosen values are written into ``config/vehicle.yaml`` by hand
-(one fact, one place) and recorded in ``robcutt_bringup/doc/calibration.md``.
+The best candidate and every candidate's residuals are printed; the chosen values are
+written into ``config/vehicle.yaml`` by hand (one fact, one place) and recorded in
+``robcutt_bringup/doc/calibration.md``.
 """
 from __future__ import annotations
 
