@@ -109,9 +109,13 @@ def wait_for_line(path, text: str, timeout: float = 60.0) -> None:
 
 
 def launcher_domain() -> list:
-    """Arguments that put a launcher on this test run's domain, so a ``Probe`` sees
-    its graph (the probe's name is no robcutt node name: the launcher accepts it)."""
-    return ['--domain-id', os.environ['ROS_DOMAIN_ID']]
+    """Arguments that put a launcher on this test run's domain, so a ``Probe`` sees its graph.
+
+    ``--allow-shared-domain``: earlier tests of this run create robcutt nodes in-process
+    (unique namespaces) in the same domain, and their participants can outlive the test in
+    the discovery graph; the launcher would refuse the domain for them.
+    """
+    return ['--domain-id', os.environ['ROS_DOMAIN_ID'], '--allow-shared-domain']
 
 
 def tracking_commands(probe, namespace: str = 'robcutt') -> list:

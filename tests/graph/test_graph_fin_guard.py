@@ -12,7 +12,6 @@
 3. The launcher's discovery flags: --across-hosts needs --peer or --whole-subnet.
 """
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -24,7 +23,7 @@ import rclpy
 from geometry_msgs.msg import PoseStamped
 from rosgraph_msgs.msg import Clock
 
-from graph_tools import start_node, stop, unique_namespace
+from graph_tools import launcher_domain, start_node, stop, unique_namespace
 from robcutt_bringup.processes import executable_path
 from robcutt_bringup.trajectory import read_csv
 from robcutt_common import topics
@@ -96,7 +95,7 @@ def test_an_intruder_on_fin_command_changes_nothing_and_is_named_and_counted(tmp
         graph = subprocess.run(
             [executable_path('robcutt_bringup', 'bringup'), '--scenario', 'paper_n1',
              '--clock', 'lockstep', '--json', '--quiet', '--time-limit', limit,
-             '--domain-id', os.environ['ROS_DOMAIN_ID'],
+             *launcher_domain(),
              '--set', 'vehicle.node.on_foreign_publisher=ignore',
              '--trajectory', str(tmp_path / 'graph.csv'), '--run-dir', str(tmp_path / 'run')],
             capture_output=True, text=True, timeout=500)

@@ -19,8 +19,8 @@ from geometry_msgs.msg import PoseStamped
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState
 
-from graph_tools import (GRAPH_NODES, Probe, start_node, start_realtime_graph, stop,
-                         unique_namespace)
+from graph_tools import (GRAPH_NODES, launcher_domain, Probe, start_node,
+                         start_realtime_graph, stop, unique_namespace)
 from robcutt_bringup.lifecycle_driver import LifecycleDriver, TransitionFailed
 from robcutt_bringup.processes import executable_path
 from robcutt_common import topics
@@ -187,7 +187,7 @@ def _bringup(tmp_path, *extra):
     ns = unique_namespace('lcl')
     cmd = [executable_path('robcutt_bringup', 'bringup'), '--scenario', 'paper_n1',
            '--clock', 'realtime', '--quiet', '--namespace', ns, '--run-dir',
-           str(tmp_path / 'run'), '--domain-id', os.environ['ROS_DOMAIN_ID'], *extra]
+           str(tmp_path / 'run'), *launcher_domain(), *extra]
     return ns, cmd
 
 

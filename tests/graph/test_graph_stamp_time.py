@@ -202,8 +202,6 @@ def test_in_lockstep_the_clock_reaches_only_the_nodes_that_need_it(probe, tmp_pa
         [executable_path('robcutt_bringup', 'bringup'), '--quiet', '--scenario', 'paper_n2',
          '--clock', 'lockstep', '--record', str(tmp_path / 'bag'),
          '--markers', '--run-dir', str(run_dir), *launcher_domain(),
-         # the nodes of the tests above may still be in the domain's discovery data
-         '--allow-shared-domain',
          *(['--compose'] if compose else [])],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:

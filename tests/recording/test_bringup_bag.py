@@ -103,4 +103,6 @@ def test_applied_wrench_is_recorded_at_every_step(bag):
     # state may leave one wrench more)
     assert wrench == [k * h for k in range(1, len(wrench) + 1)]
     assert len(truth) - 1 <= len(wrench) <= len(truth)
-    assert SIM_SECONDS * 1e9 <= wrench[-1]
+    # up to the time limit: the stop may end the recording before it takes the last
+    # step's messages (ground_truth alike), so the last wrench is at most one step short
+    assert SIM_SECONDS * 1e9 - h <= wrench[-1]
