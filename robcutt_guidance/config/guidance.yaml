@@ -10,9 +10,11 @@
                           # (los.approach_lookahead); 'paper': Algorithm 2's eqs. 8-9
     mode: paper           # 'paper': Algorithm 2's heading, no drift compensation; 'integral': with it
     integral:             # used only in mode 'integral' (robcutt_guidance.integral_los)
-      gain: 0.006             # k, adaptation gain of the drift estimate (b, c_x, c_y) [1/s^2]
+      gain: 0.004             # k, adaptation gain of the drift estimate (b, c_x, c_y) [1/s^2]
       crab_max: 0.7           # largest heading correction [rad]
       drift_max: 0.08         # bound on each drift component [m/s]
+      along_current_max: 0.5  # bound on the current along the course in the crab relation [x u_d]
+      engage_band: 0.1        # the estimates start once |d - R^H| < this (latched per path) [m]
       depth_gain: 0.05        # k_z, integral gain of the depth correction [1/s]
       depth_correction_max: 0.05  # bound on the depth correction [m]
       max_step: 0.25          # longest pose interval integrated at once [s]

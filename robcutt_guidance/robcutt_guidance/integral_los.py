@@ -38,34 +38,59 @@ angle and psi its measured heading:
     d/dt theta_hat = k * phi(chi_p) * Delta * y_e / sqrt(Delta^2 + y_e^2),  Delta = gamma
     v_g   = ground velocity, positions through w^2 s / (s + w)^2, w = 1/tau_v
     d/dt c_m = (v_g - u_d (cos psi, sin psi) - c_m) / tau_c     the measured drift [m/s]
-    V_perp = theta_hat . phi(chi_d) + c_m . (-sin chi_d, cos chi_d)
-    crab  = asin(sat(V_perp / u_d, sin(crab_max)))
-    psi_d' = chi_d - crab                   the corrected heading [rad]
+    (b, c) = theta_hat + (0, c_m)           the drift the correction uses [m/s]
+    c_n = c . (-sin chi_d, cos chi_d)       the current across the course [m/s]
+    c_h = sat(c . (cos chi_d, sin chi_d), a_h * u_d)   along it, a_h = along_current_max
+    x:  u_d tan x = b + c_n cos x + c_h sin x          the crab angle [rad]
+    psi_d' = chi_d - sat(x, crab_max)                  the corrected heading [rad]
 
-The heading that holds the course chi_d against a drift V_perp across it satisfies
-u_d sin(psi - chi_d) = -V_perp (the crab-angle relation of Fossen's Handbook of Marine
-Craft Hydrodynamics and Motion Control, 2nd ed. 2021, Ch. 12). c_m is a direct,
-faster measurement of the drift from the differentiated positions (our addition, not
-in the cited laws): the ground velocity less the commanded surge along the measured
-heading, low-passed over tau_c. Because the surge loop holds the ground speed along
-the heading at u_d (it measures differentiated positions too), c_m sees the drift
-across the heading only, averaged over the heading's rotation, so on a turning path it
-holds about half of a constant current; the adaptive theta_hat, driven by the
-cross-track error itself, supplies the rest and the sideslip b. The estimates are
-integrated with the pose stamps (explicit Euler, an interval longer than ``max_step``
-counts as ``max_step``).
+The crab relation. The surge loop holds the ground speed along the heading at u_d (it
+measures differentiated positions), so a vehicle on the course chi_d with heading
+psi = chi_d - x moves over ground at u_d / cos x along chi_d, and its ground velocity
+across its heading is u_d tan x. Kinematically that velocity is the sway b plus the
+current across the heading, c . n(psi) = c_n cos x + c_h sin x (with n(a) =
+(-sin a, cos a) and t(a) = (cos a, sin a): n(chi_d - x) = n(chi_d) cos x + t(chi_d)
+sin x). Hence the equation for x. It is our derivation: the kinematics of the crab
+angle (Fossen, Handbook of Marine Craft Hydrodynamics and Motion Control, 2nd ed. 2021,
+Ch. 12) written for a surge loop that holds the ground speed along the heading. A
+current along the course (c_h) changes the crab needed (a head current lets a smaller crab hold the course, a following one
+needs a larger one); for small angles x = (b + c_n) / (u_d - c_h). It is solved by
+Newton's method (``CRAB_NEWTON_STEPS`` steps, from that small-angle value). c_h is
+bounded at ``along_current_max`` * u_d: near c_h = u_d the crab needed grows without
+bound and an error in the estimate of c_h would swing the heading across the course.
 
-Anti-windup: (1) each component of theta_hat and of c_m is kept in
-[-drift_max, drift_max] (projection); (2) while the crab angle is at crab_max, a step
-of theta_hat that would increase |V_perp| is not taken (conditional integration); (3) nothing is
-integrated while Algorithm 2 uses its fallback (eqs. 8-9, the vehicle more than gamma
-from the circle: not yet following), on the axis, before the helix' start or past its
-end, or once the target is reached. ``reset`` (a new path) zeroes every estimate.
+c_m is a direct, faster measurement of the drift from the differentiated positions (our
+addition, not in the cited laws): the ground velocity less the commanded surge along
+the measured heading, low-passed over tau_c. Because the surge loop holds the ground
+speed along the heading at u_d, c_m sees the drift across the heading only, averaged
+over the heading's rotation, so on a turning path it holds about half of a constant
+current; the adaptive theta_hat, driven by the cross-track error itself, supplies the
+rest and the sideslip b. tau_c must stay long against the sway time constant m22/d22
+(eq. 1) and the period of the heading loop's oscillation: a change of the heading
+(a change of the crab among them) leads the ground velocity by about m22/d22, and over a
+short window c_m holds that transient sway of the vehicle, not the drift. The estimates are integrated with the pose
+stamps (explicit Euler, an interval longer than ``max_step`` counts as ``max_step``).
+
+Engagement and anti-windup. (1) The estimates (theta_hat, c_m and the depth integral
+below) start only once the vehicle has come within ``engage_band`` of the projection
+circle, |d - R^H| < engage_band, latched until a new path (``reset``); from then on they
+integrate only while |d - R^H| <= gamma. This is conditional integration (K. J. Åström,
+T. Hägglund, Advanced PID Control, ISA 2006, Sec. 3.5: integrate only while the error
+is small). Without it the estimates would integrate the approach, where y_e is not a
+drift but the distance still to go: with the ``tangent`` approach Algorithm 2 never
+falls back to eqs. 8-9 off the axis, so rule (4) alone would let a vehicle starting a
+metre off the circle feed Delta*y_e/sqrt(Delta^2+y_e^2) ~ gamma into theta_hat, at the
+full rate k*gamma, for the whole approach. (2) Each component of theta_hat and of
+c_m is kept in [-drift_max, drift_max] (projection). (3) While the crab angle is at
+crab_max, a step of theta_hat that would increase |b + c_n| is not taken (conditional
+integration). (4) Nothing is integrated while Algorithm 2 uses its fallback (eqs.
+8-9), on the axis, before the helix' start or past its end, or once the target is
+reached. ``reset`` (a new path) zeroes every estimate and the engagement.
 
 Stability and the gain (for theta_hat; c_m is a stable first-order filter of measured
 velocities and enters as a bounded input). Linearised about the path (y_e << Delta,
-the foresight point about Delta = gamma ahead), Algorithm 2 gives d/dt y_e = -(u_d / Delta) y_e +
-theta_tilde . phi(chi_p), theta_tilde = theta - theta_hat. With
+the foresight point about Delta = gamma ahead), Algorithm 2 gives d/dt y_e =
+-(u_d / Delta) y_e + theta_tilde . phi(chi_p), theta_tilde = theta - theta_hat. With
 V = y_e^2/2 + |theta_tilde|^2 / (2k) the law above gives dV/dt = -(u_d/Delta) y_e^2 <= 0
 for every k > 0 (the ALOS argument of Fossen et al. 2015, Theorem 1): y_e -> 0, and
 theta_hat -> theta when phi(chi_p) is persistently exciting, which a helix of one turn
@@ -73,15 +98,16 @@ or more is (chi_p sweeps 2*pi). Frozen at one chi, the pair (y_e, theta_tilde) i
 second-order system  y_e'' + (u_d/Delta) y_e' + 2k y_e = 0  (|phi|^2 = 2): damping
 ratio zeta = (u_d/Delta) / (2 sqrt(2k)), so k = (u_d/Delta)^2 / (8 zeta^2); zeta = 1
 gives k = 0.0089 1/s^2 at u_d = 0.08 m/s, gamma = 0.3 m. The heading and sway
-dynamics add lag that this kinematic argument ignores, so a larger k oscillates
-first: ``bench_guidance_modes --sweep`` measures where it stops helping.
+dynamics add lag that this kinematic argument ignores (on the package's vehicle the
+heading moment is at its limit most of the time, a limit cycle of the heading loop), so
+a smaller k is used: ``bench_guidance_modes --sweep`` measures where it stops helping.
 
 Depth. Algorithm 2 (line 9) sets z_d to the depth of the foresight point, which lies
 about 2*asin(gamma/(2 R^H)) ahead along the helix: on a sloped helix the vehicle then
 holds that much slope ahead of (below, for a descending helix) its own point of the
 helix. The mode integrates the depth error against the helix at the vehicle's
 progress (the integral of ILOS, as a plain integrator: the depth channel is actuated
-directly, so no look-ahead geometry is needed):
+directly, so no look-ahead geometry is needed), under the same engagement:
 
     e_z = z - (z^H + clamp(alpha_total, 0, alpha + 2 pi N) * h^H / (alpha + 2 pi N))
     d/dt c_z = -k_z * e_z,   |c_z| <= depth_correction_max,   z_d' = z_d + c_z
@@ -101,18 +127,26 @@ from robcutt_guidance.los import GuidanceOutput, LosGuidance, LosParams
 
 PAPER, INTEGRAL = 'paper', 'integral'
 MODES = (PAPER, INTEGRAL)
+CRAB_NEWTON_STEPS = 4     # Newton steps of the crab relation (from the small-angle value)
+CRAB_SOLVE_BOUND = 1.5    # |x| the crab relation is solved within [rad] (< pi/2)
 
 
 @dataclasses.dataclass(frozen=True)
 class IntegralParams:
     """Parameters of ``guidance.mode: integral`` (the ``integral.*`` block of guidance.yaml)."""
 
-    gain: float = param(0.006, 'adaptation gain k of the drift estimate (b, c_x, c_y)',
+    gain: float = param(0.004, 'adaptation gain k of the drift estimate (b, c_x, c_y)',
                         '1/s^2', min=0.0)
     crab_max: float = param(0.7, 'largest heading correction |psi_d - chi_d|', 'rad',
                             min=0.0, max=1.5)
     drift_max: float = param(0.08, 'bound on each drift component |b|, |c_x|, |c_y| '
                              '(projection)', 'm/s', min=0.0)
+    along_current_max: float = param(0.5, 'bound on the current along the course in the '
+                                     'crab relation, as a fraction of u_d', '1', min=0.0,
+                                     max=0.9)
+    engage_band: float = param(0.1, 'the estimates start once the vehicle comes this close '
+                               'to the projection circle, |d - R^H| (latched until a new '
+                               'path)', 'm', min=0.0, min_exclusive=True)
     depth_gain: float = param(0.05, 'integral gain k_z of the depth correction', '1/s',
                               min=0.0)
     depth_correction_max: float = param(0.05, 'bound on the depth correction |c_z|', 'm',
@@ -154,6 +188,7 @@ class Compensation:
     heading_saturated: bool = False  # crab at crab_max, or an estimate at drift_max
     depth_saturated: bool = False    # |c_z| at depth_correction_max
     active: bool = False           # the estimates were integrated on this step
+    engaged: bool = False          # the vehicle has come within engage_band (latched)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -185,6 +220,27 @@ def _clamp(value: float, limit: float) -> float:
     return min(max(value, -limit), limit)
 
 
+def crab_angle(b: float, c_n: float, c_h: float, u_d: float) -> float:
+    """Return the crab angle x [rad] solving  u_d tan x = b + c_n cos x + c_h sin x.
+
+    b [m/s]: the drift across the heading that turns with it (sway); c_n, c_h [m/s]: the
+    current across (+ right, as theta . phi) and along the course chi_d; u_d > 0 [m/s]: the ground speed
+    along the heading that the surge loop holds (module docstring). Newton's method on
+    f(x) = u_d sin x - b cos x - c_n cos^2 x - c_h sin x cos x (f = cos x times the
+    relation), ``CRAB_NEWTON_STEPS`` steps from the small-angle solution
+    atan((b + c_n) / (u_d - c_h)); |c_h| < u_d is the caller's bound.
+    """
+    x = _clamp(math.atan2(b + c_n, u_d - c_h), CRAB_SOLVE_BOUND)
+    for _ in range(CRAB_NEWTON_STEPS):
+        s, c = math.sin(x), math.cos(x)
+        f = u_d * s - b * c - c_n * c * c - c_h * s * c
+        df = u_d * c + b * s + 2.0 * c_n * c * s - c_h * (c * c - s * s)
+        if df <= 1e-12:           # no slope to follow: keep the last value
+            break
+        x = _clamp(x - f / df, CRAB_SOLVE_BOUND)
+    return x
+
+
 class IntegralLosGuidance:
     """Algorithm 2 plus the adaptive drift estimate of the module docstring.
 
@@ -207,7 +263,7 @@ class IntegralLosGuidance:
         self.integral = params.integral
 
     def reset(self) -> None:
-        """Forget Algorithm 2's progress and every estimate (a new path)."""
+        """Forget Algorithm 2's progress, every estimate and the engagement (a new path)."""
         self.los.reset()
         self.theta = [0.0, 0.0, 0.0]     # (b, c_x, c_y) [m/s]
         self.depth_correction = 0.0      # c_z [m]
@@ -215,6 +271,7 @@ class IntegralLosGuidance:
         self._pf = None                  # filtered position (x, y) [m]
         self._vf = [0.0, 0.0]            # filtered ground velocity (x, y) [m/s]
         self.current_measured = [0.0, 0.0]   # c_m (x, y) [m/s]
+        self.engaged = False             # came within engage_band of the circle (latched)
 
     def _step(self, t: float | None) -> float:
         if t is None or self._t is None:
@@ -246,6 +303,20 @@ class IntegralLosGuidance:
                 self.current_measured[i] + k * (drift - self.current_measured[i]),
                 ip.drift_max)
 
+    def _crab(self, chi_d: float, u_d: float, theta: list) -> tuple:
+        """Return (crab [rad], at crab_max, b + c_n [m/s]) for the drift (theta + c_m)."""
+        ip = self.integral
+        b = theta[0]
+        cx = theta[1] + self.current_measured[0]
+        cy = theta[2] + self.current_measured[1]
+        sin_c, cos_c = math.sin(chi_d), math.cos(chi_d)
+        c_n = -cx * sin_c + cy * cos_c                  # across the course, + right [m/s]
+        if u_d <= 0.0:
+            return 0.0, False, b + c_n
+        c_h = _clamp(cx * cos_c + cy * sin_c, ip.along_current_max * u_d)   # along [m/s]
+        x = crab_angle(b, c_n, c_h, u_d)
+        return _clamp(x, ip.crab_max), abs(x) >= ip.crab_max, b + c_n
+
     def update(self, x: float, y: float, z: float, t: float | None,
                psi: float | None = None) -> IntegralOutput:
         """One step for the position (x, y, z) [m] and heading psi [rad] measured at t [s].
@@ -258,25 +329,20 @@ class IntegralLosGuidance:
         u_d = out.surge_speed
         dx, dy = x - self._x0, y - self._y0
         d = math.hypot(dx, dy)
-        active = (not out.reached and not out.fallback and d >= AXIS_TOLERANCE
-                  and u_d > 0.0 and 0.0 <= out.alpha_total <= h.total_angle)
+        off = abs(d - h.radius)                         # distance from the circle [m]
+        following = (not out.reached and not out.fallback and d >= AXIS_TOLERANCE
+                     and u_d > 0.0 and 0.0 <= out.alpha_total <= h.total_angle)
+        if following and off < ip.engage_band:
+            self.engaged = True
+        active = following and self.engaged and off <= self.params.lookahead
         chi_d = out.psi_d
         self._measure_current(x, y, psi, u_d, dt, active)
-        b, cx, cy = self.theta
-        cx, cy = cx + self.current_measured[0], cy + self.current_measured[1]
-        # Crab angle from the present estimate: drift across chi_d, + to the right.
-        v_perp = b - cx * math.sin(chi_d) + cy * math.cos(chi_d)
-        measured_perp = (-self.current_measured[0] * math.sin(chi_d)
-                         + self.current_measured[1] * math.cos(chi_d))
-        limit = math.sin(ip.crab_max)
-        ratio = v_perp / u_d if u_d > 0.0 else 0.0
-        crab_saturated = abs(ratio) >= limit and u_d > 0.0
-        crab = math.asin(_clamp(ratio, limit)) if u_d > 0.0 else 0.0
+        crab, crab_saturated, v_perp = self._crab(chi_d, u_d, self.theta)
         psi_d = wrap_to_2pi(chi_d - crab)
         depth_saturated = abs(self.depth_correction) >= ip.depth_correction_max
         z_d = out.z_d + self.depth_correction
         if active and dt > 0.0:
-            self._adapt(dx, dy, d, chi_d, v_perp, measured_perp, crab_saturated, dt)
+            self._adapt(dx, dy, d, chi_d, v_perp, crab_saturated, dt)
             self._integrate_depth(z, out.alpha_total, dt)
         drift_saturated = any(abs(v) >= ip.drift_max for v in self.theta)
         comp = Compensation(
@@ -286,13 +352,14 @@ class IntegralLosGuidance:
             current_measured=tuple(self.current_measured),
             depth_correction=self.depth_correction,
             heading_saturated=crab_saturated or drift_saturated,
-            depth_saturated=depth_saturated, active=active and dt > 0.0)
+            depth_saturated=depth_saturated, active=active and dt > 0.0,
+            engaged=self.engaged)
         return IntegralOutput(**{f.name: getattr(out, f.name)
                                  for f in dataclasses.fields(GuidanceOutput)
                                  if f.name not in ('psi_d', 'z_d')},
                               psi_d=psi_d, z_d=z_d, chi_d=chi_d, compensation=comp)
 
-    def _adapt(self, dx, dy, d, chi_d, v_perp, measured_perp, crab_saturated, dt) -> None:
+    def _adapt(self, dx, dy, d, chi_d, v_perp, crab_saturated, dt) -> None:
         ip, s, r = self.integral, self.helix.sign, self.helix.radius
         delta = self.params.lookahead
         y_e = -s * (d - r)                                   # + right of the path [m]
@@ -304,8 +371,7 @@ class IntegralLosGuidance:
                self.theta[2] + gain * math.cos(chi_p)]
         new = [_clamp(v, ip.drift_max) for v in new]
         if crab_saturated:
-            new_perp = (new[0] - new[1] * math.sin(chi_d) + new[2] * math.cos(chi_d)
-                        + measured_perp)
+            _, _, new_perp = self._crab(chi_d, self.params.surge_speed, new)
             if abs(new_perp) > abs(v_perp):
                 return                                        # conditional integration
         self.theta = new

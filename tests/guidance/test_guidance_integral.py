@@ -211,7 +211,7 @@ def test_projection_bounds_every_estimate():
     h, g = make(LEFT_HANDED, gain=5.0, crab_max=1.5, drift_max=0.01, current_filter=0.0)
     t = 0.0
     for k in range(400):
-        out = g.update(*on_path(h, 1.0 + 0.01 * k, 0.1), t)
+        out = g.update(*on_path(h, 1.0 + 0.01 * k, 0.09), t)
         t += 0.05
         assert max(abs(v) for v in g.theta) <= 0.01
     assert out.compensation.heading_saturated
