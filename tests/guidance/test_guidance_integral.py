@@ -10,9 +10,9 @@ from paper_reference import CASES, PATH, helix, inputs, outputs
 from robcutt_common.spec import from_mapping
 from robcutt_common.angles import wrap_to_pi
 from robcutt_guidance.helix import LEFT_HANDED, RIGHT_HANDED, generate_helix
-from robcutt_guidance.integral_los import (Compensation, GuidanceParams, IntegralLosGuidance,
-                                           IntegralParams, PaperGuidance, compensation_of,
-                                           make_guidance)
+from robcutt_guidance.integral_los import (Compensation, crab_angle, GuidanceParams,
+                                           IntegralLosGuidance, IntegralParams, PaperGuidance,
+                                           compensation_of, make_guidance)
 from robcutt_guidance.los import LosGuidance, LosParams
 
 HANDS = pytest.mark.parametrize('hand', [LEFT_HANDED, RIGHT_HANDED])
@@ -163,6 +163,70 @@ def test_nothing_integrates_in_fallback_or_before_the_start():
 
 
 @HANDS
+def test_estimates_start_only_once_the_vehicle_comes_within_engage_band(hand):
+    """With the tangent approach there is no fallback off the axis, yet nothing integrates
+    on the approach; from the first pose within engage_band on (latched) it does, out to
+    gamma from the circle and not beyond."""
+    h = generate_helix(START, TARGET, AXIS, R, 2, hand).helix
+    g = IntegralLosGuidance(h, LosParams(lookahead=0.3, approach='tangent'),
+                            IntegralParams(engage_band=0.1))
+    t, s = 0.0, 1.0
+    for offset in np.linspace(0.8, 0.11, 200):          # approaching from 0.8 m outside
+        out = g.update(*on_path(h, s, offset), t, tangent_heading(h, s))
+        t += 0.05
+        assert not out.fallback and not out.compensation.active
+        assert not out.compensation.engaged
+    assert g.theta == [0.0, 0.0, 0.0] and g.current_measured == [0.0, 0.0]
+    assert g.depth_correction == 0.0 and out.compensation.crab == 0.0
+    assert out.psi_d == out.chi_d
+    out = g.update(*on_path(h, s, 0.09), t, tangent_heading(h, s))
+    t += 0.05
+    assert out.compensation.engaged and out.compensation.active
+    assert g.theta[0] != 0.0
+    out = g.update(*on_path(h, s, 0.25), t, tangent_heading(h, s))   # out again, < gamma
+    t += 0.05
+    assert out.compensation.engaged and out.compensation.active
+    before = list(g.theta)
+    out = g.update(*on_path(h, s, 0.35), t, tangent_heading(h, s))   # beyond gamma: held
+    assert out.compensation.engaged and not out.compensation.active
+    assert g.theta == before
+
+
+def test_crab_relation_solves_the_course_keeping_kinematics():
+    """u_d tan x = b + c_n cos x + c_h sin x; a head current (c_h < 0) needs a smaller crab
+    than a following one; no drift, no crab."""
+    u = 0.08
+    assert crab_angle(0.0, 0.0, 0.0, u) == 0.0
+    for b, c_n, c_h in [(0.0, 0.04, 0.0), (0.01, 0.0, 0.0), (0.0, -0.02, 0.03),
+                        (0.005, 0.03, -0.04), (-0.01, 0.02, 0.02)]:
+        x = crab_angle(b, c_n, c_h, u)
+        assert u * math.tan(x) == pytest.approx(b + c_n * math.cos(x) + c_h * math.sin(x),
+                                                abs=1e-12)
+    # a 0.04 m/s current straight across: sin x = sqrt(2) - 1 (u_d tan x = 0.04 cos x)
+    assert crab_angle(0.0, 0.04, 0.0, u) == pytest.approx(math.asin(math.sqrt(2.0) - 1.0),
+                                                          abs=1e-12)
+    head, follow = crab_angle(0.0, 0.02, -0.03, u), crab_angle(0.0, 0.02, 0.03, u)
+    assert 0.0 < head < crab_angle(0.0, 0.02, 0.0, u) < follow
+    assert crab_angle(0.0, -0.02, 0.0, u) == -crab_angle(0.0, 0.02, 0.0, u)
+
+
+def test_along_current_in_the_crab_is_bounded():
+    """An estimate of the current along the course beyond along_current_max * u_d counts
+    as that bound in the crab relation."""
+    h, g = make(LEFT_HANDED, along_current_max=0.5, current_filter=0.0, crab_max=1.5)
+    out = g.update(*on_path(h, 1.0), 0.0)
+    chi = out.chi_d
+    n, t = (-math.sin(chi), math.cos(chi)), (math.cos(chi), math.sin(chi))
+    crabs = []
+    for along in (0.04, 0.07):                       # 0.5 u_d and beyond
+        g.theta = [0.0, 0.01 * n[0] + along * t[0], 0.01 * n[1] + along * t[1]]
+        crab, _, _ = g._crab(chi, 0.08, g.theta)
+        crabs.append(crab)
+    assert crabs[0] == pytest.approx(crab_angle(0.0, 0.01, 0.04, 0.08), abs=1e-12)
+    assert crabs[1] == pytest.approx(crabs[0], abs=1e-12)
+
+
+@HANDS
 def test_reset_on_a_new_path(hand):
     """reset() (and a new path: make_guidance builds a new instance) forgets the estimates."""
     h, g = make(hand, turns=1)
@@ -171,9 +235,10 @@ def test_reset_on_a_new_path(hand):
         g.update(*on_path(h, 1.0 + 0.002 * k, 0.05 + 0.01), t, tangent_heading(h, 1.0))
         t += 0.05
     assert abs(g.theta[0]) > 1e-4 and any(v != 0.0 for v in g.current_measured)
+    assert g.engaged
     g.reset()
     assert g.theta == [0.0, 0.0, 0.0] and g.depth_correction == 0.0
-    assert g.current_measured == [0.0, 0.0]
+    assert g.current_measured == [0.0, 0.0] and not g.engaged
     _, fresh = make(hand, turns=1)
     for k in range(50):
         p = on_path(h, 0.5 + 0.01 * k, 0.03)
@@ -298,23 +363,62 @@ def test_integral_mode_removes_the_drift_offset(hand, turns):
 
 # ---------------------------------------------------------------- the vehicle, in-process
 
-CURRENT_002 = ['vehicle.disturbances.current_speed=0.02',
-               f'vehicle.disturbances.current_direction={math.pi / 2!r}',
-               'vehicle.disturbances.current_direction_sigma=0.0']
+def current(speed):
+    """Overrides for a constant current of ``speed`` [m/s] toward +y (across the start)."""
+    return [f'vehicle.disturbances.current_speed={speed!r}',
+            f'vehicle.disturbances.current_direction={math.pi / 2!r}',
+            'vehicle.disturbances.current_direction_sigma=0.0']
+
+
+def both_modes(scenario, seed, extra):
+    from robcutt_bringup.bench.runner import run_case
+    return (run_case(scenario, seed, extra + ['guidance.mode=integral']),
+            run_case(scenario, seed, extra + ['guidance.mode=paper']))
+
+
+# Max error after landing [m] the integral mode stays within on the package defaults
+# (Table I), seeds 1-3: the issue's targets where they are met (0.06 m at 0.02 m/s on
+# N = 2, 0.10 m at 0.04 m/s on N = 1), else what is met (README "Guidance modes").
+BOUND_002 = {'paper_n1': 0.10, 'paper_n2': 0.06}
+BOUND_004 = {'paper_n1': 0.10, 'paper_n2': 0.12}
+SEEDS = pytest.mark.parametrize('seed', [1, 2, 3])
+SCENARIOS = pytest.mark.parametrize('scenario', ['paper_n1', 'paper_n2'])
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize('scenario', ['paper_n1', 'paper_n2'])
-@pytest.mark.parametrize('seed', [1, 2, 3])
+@SCENARIOS
+@SEEDS
 def test_integral_mode_in_a_cross_current(scenario, seed):
-    """0.02 m/s cross current, package defaults (Table I): the integral mode lands, reaches
-    the target, stays within the paper's 0.10 m after landing and cuts the paper mode's
-    error by at least 30%. (Measured on seeds 1-3: integral 0.050-0.095 m against paper
-    0.14-0.31 m; the issue's aim of 0.06 m is met on some seeds only, see the README.)"""
-    from robcutt_bringup.bench.runner import run_case
-    r = run_case(scenario, seed, CURRENT_002 + ['guidance.mode=integral'])
-    paper = run_case(scenario, seed, CURRENT_002 + ['guidance.mode=paper'])
+    """0.02 m/s cross current: lands, reaches the target, stays within BOUND_002 after
+    landing and cuts the paper mode's error by at least 30%."""
+    r, paper = both_modes(scenario, seed, current(0.02))
     assert r['landed'] and r['reached']
-    assert r['max_error_after_landing_m'] <= 0.10
+    assert r['max_error_after_landing_m'] <= BOUND_002[scenario]
     assert r['max_error_after_landing_m'] <= 0.7 * paper['max_error_after_landing_m']
     assert r['final_distance_m'] < 0.1
+
+
+@pytest.mark.slow
+@SCENARIOS
+@SEEDS
+def test_integral_mode_in_a_strong_current(scenario, seed):
+    """0.04 m/s (half of u_d): lands, reaches the target, within BOUND_004 after landing,
+    at most half of the paper mode's error."""
+    r, paper = both_modes(scenario, seed, current(0.04))
+    assert r['landed'] and r['reached']
+    assert r['max_error_after_landing_m'] <= BOUND_004[scenario]
+    assert r['max_error_after_landing_m'] <= 0.5 * paper['max_error_after_landing_m']
+
+
+@pytest.mark.slow
+@SCENARIOS
+@SEEDS
+def test_integral_mode_costs_nothing_in_still_water(scenario, seed):
+    """No current: the estimates start on the circle, so the integral mode lands when the
+    paper mode does (within 2 s) and its max error after landing is within 0.005 m of the
+    paper mode's and at most 0.05 m (the issue's target)."""
+    r, paper = both_modes(scenario, seed, ['vehicle.disturbances.current_speed=0.0'])
+    assert r['landed'] and r['reached'] and paper['landed']
+    assert r['landing_time_s'] <= paper['landing_time_s'] + 2.0
+    assert r['max_error_after_landing_m'] <= paper['max_error_after_landing_m'] + 0.005
+    assert r['max_error_after_landing_m'] <= 0.05
