@@ -53,8 +53,9 @@ current across the heading, c . n(psi) = c_n cos x + c_h sin x (with n(a) =
 sin x). Hence the equation for x. It is our derivation: the kinematics of the crab
 angle (Fossen, Handbook of Marine Craft Hydrodynamics and Motion Control, 2nd ed. 2021,
 Ch. 12) written for a surge loop that holds the ground speed along the heading. A
-current along the course (c_h) changes the crab needed (a head current lets a smaller crab hold the course, a following one
-needs a larger one); for small angles x = (b + c_n) / (u_d - c_h). It is solved by
+current along the course (c_h) changes the crab needed (a head current lets a smaller
+crab hold the course, a following one needs a larger one); for small angles
+x = (b + c_n) / (u_d - c_h). It is solved by
 Newton's method (``CRAB_NEWTON_STEPS`` steps, from that small-angle value). c_h is
 bounded at ``along_current_max`` * u_d: near c_h = u_d the crab needed grows without
 bound and an error in the estimate of c_h would swing the heading across the course.
@@ -68,8 +69,9 @@ current; the adaptive theta_hat, driven by the cross-track error itself, supplie
 rest and the sideslip b. tau_c must stay long against the sway time constant m22/d22
 (eq. 1) and the period of the heading loop's oscillation: a change of the heading
 (a change of the crab among them) leads the ground velocity by about m22/d22, and over a
-short window c_m holds that transient sway of the vehicle, not the drift. The estimates are integrated with the pose
-stamps (explicit Euler, an interval longer than ``max_step`` counts as ``max_step``).
+short window c_m holds that transient sway of the vehicle, not the drift. The
+estimates are integrated with the pose stamps (explicit Euler, an interval longer than
+``max_step`` counts as ``max_step``).
 
 Engagement and anti-windup. (1) The estimates (theta_hat, c_m and the depth integral
 below) start only once the vehicle has come within ``engage_band`` of the projection
@@ -224,11 +226,11 @@ def crab_angle(b: float, c_n: float, c_h: float, u_d: float) -> float:
     """Return the crab angle x [rad] solving  u_d tan x = b + c_n cos x + c_h sin x.
 
     b [m/s]: the drift across the heading that turns with it (sway); c_n, c_h [m/s]: the
-    current across (+ right, as theta . phi) and along the course chi_d; u_d > 0 [m/s]: the ground speed
-    along the heading that the surge loop holds (module docstring). Newton's method on
-    f(x) = u_d sin x - b cos x - c_n cos^2 x - c_h sin x cos x (f = cos x times the
-    relation), ``CRAB_NEWTON_STEPS`` steps from the small-angle solution
-    atan((b + c_n) / (u_d - c_h)); |c_h| < u_d is the caller's bound.
+    current across (+ right, as theta . phi) and along the course chi_d; u_d > 0 [m/s]:
+    the ground speed along the heading that the surge loop holds (module docstring).
+    Newton's method on f(x) = u_d sin x - b cos x - c_n cos^2 x - c_h sin x cos x
+    (f = cos x times the relation), ``CRAB_NEWTON_STEPS`` steps from the small-angle
+    solution atan((b + c_n) / (u_d - c_h)); |c_h| < u_d is the caller's bound.
     """
     x = _clamp(math.atan2(b + c_n, u_d - c_h), CRAB_SOLVE_BOUND)
     for _ in range(CRAB_NEWTON_STEPS):
