@@ -377,8 +377,8 @@ def both_modes(scenario, seed, extra):
 
 
 # Max error after landing [m] the integral mode stays within on the package defaults
-# (Table I), seeds 1-3: the issue's targets where they are met (0.06 m at 0.02 m/s on
-# N = 2, 0.10 m at 0.04 m/s on N = 1), else what is met (README "Guidance modes").
+# (Table I), seeds 1-3: the targets where they are met (0.06 m at 0.02 m/s on N = 2,
+# 0.10 m at 0.04 m/s on N = 1), else what is met (README "Guidance modes").
 BOUND_002 = {'paper_n1': 0.10, 'paper_n2': 0.06}
 BOUND_004 = {'paper_n1': 0.10, 'paper_n2': 0.12}
 SEEDS = pytest.mark.parametrize('seed', [1, 2, 3])
@@ -416,7 +416,7 @@ def test_integral_mode_in_a_strong_current(scenario, seed):
 def test_integral_mode_costs_nothing_in_still_water(scenario, seed):
     """No current: the estimates start on the circle, so the integral mode lands when the
     paper mode does (within 2 s) and its max error after landing is within 0.005 m of the
-    paper mode's and at most 0.05 m (the issue's target)."""
+    paper mode's and at most 0.05 m (the target the README states)."""
     r, paper = both_modes(scenario, seed, ['vehicle.disturbances.current_speed=0.0'])
     assert r['landed'] and r['reached'] and paper['landed']
     assert r['landing_time_s'] <= paper['landing_time_s'] + 2.0
