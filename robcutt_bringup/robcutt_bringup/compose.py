@@ -26,6 +26,10 @@ ours: a reliable, volatile reader that has not matched a writer yet loses what i
 sends). The vehicle then waits for them on its own outputs (its
 ``node.wait_for_subscribers``), as in its own process.
 
+With ``ROBCUTT_PROFILE=DIR`` (``bringup --compose --profile DIR``) the container runs
+under cProfile and writes ``DIR/container.prof`` when it stops (see
+``robcutt_ros.node_main.profiled``).
+
 Exit codes: 0 after Ctrl-C or SIGTERM, 2 for bad arguments or an invalid parameter,
 4 when the simulated vehicle left its work volume (as ``vehicle``).
 """
@@ -41,7 +45,8 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.utilities import remove_ros_args
 
 from robcutt_bringup import cli_options as cli
-from robcutt_ros.node_main import make_executor, spin_until_shutdown
+from robcutt_ros.node_main import (make_executor, profile_folder, profiled,
+                                   spin_until_shutdown)
 
 SETTLE = 0.3  # [s] a waited-for node's subscriptions unchanged this long: all discovered
 
@@ -200,33 +205,45 @@ def container_process(nodes: list, namespace: str, run_dir: str, wait_for: str):
                        os.path.join(run_dir, 'container.log'), arguments=arguments)
 
 
+def _compose_and_spin(args, nodes: list) -> int:
+    """Build the nodes (appended to ``nodes``) on one executor and spin until the stop."""
+    executor = make_executor()
+    for name in args.nodes:
+        node = COMPONENTS[name]()
+        executor.add_node(node)
+        nodes.append(node)
+        if hasattr(node, 'autostart'):   # managed: configure + activate, in start order
+            node.autostart()
+    if DRIVER in args.nodes:
+        names = [n.strip() for n in args.wait_for_subscribers.split(',') if n.strip()]
+        missing = wait_for_subscribers(executor, nodes, names, args.startup_timeout)
+        vehicle = nodes[-1]
+        if missing:
+            vehicle.get_logger().warning(
+                f'{missing} did not subscribe to the composed nodes within '
+                f'{args.startup_timeout} s; starting anyway')
+        # returns when the vehicle has finished, or on a signal: then the container
+        # ends now, as a separate vehicle process would
+        if _vehicle_spin(vehicle, executor):
+            return 0
+    spin_until_shutdown(executor)
+    return 0
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parse_arguments(argv)
+    try:
+        profile_folder()                 # a bad $ROBCUTT_PROFILE: one line, before init
+    except ValueError as exc:
+        print(f'container: {exc}', file=sys.stderr)
+        return 2
     rclpy.init(args=['container', *argv])
     nodes = []
     code = 0
     try:
-        executor = make_executor()
-        for name in args.nodes:
-            node = COMPONENTS[name]()
-            executor.add_node(node)
-            nodes.append(node)
-            if hasattr(node, 'autostart'):   # managed: configure + activate, in start order
-                node.autostart()
-        if DRIVER in args.nodes:
-            names = [n.strip() for n in args.wait_for_subscribers.split(',') if n.strip()]
-            missing = wait_for_subscribers(executor, nodes, names, args.startup_timeout)
-            vehicle = nodes[-1]
-            if missing:
-                vehicle.get_logger().warning(
-                    f'{missing} did not subscribe to the composed nodes within '
-                    f'{args.startup_timeout} s; starting anyway')
-            # returns when the vehicle has finished, or on a signal: then the container
-            # ends now, as a separate vehicle process would
-            if _vehicle_spin(vehicle, executor):
-                return code
-        spin_until_shutdown(executor)
+        with profiled('container'):     # written before the nodes are destroyed
+            code = _compose_and_spin(args, nodes)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ValueError as exc:

@@ -14,6 +14,7 @@ from robcutt_bringup import cli_options as cli
 from robcutt_bringup.goal_client import parse_point
 from robcutt_bringup.run_options import prepare
 from robcutt_common.isolation import isolate_environment
+from robcutt_ros.node_main import PROFILE_ENV
 
 EXIT_INCOMPLETE = cli.EXIT_INCOMPLETE
 
@@ -39,6 +40,10 @@ def _add_graph_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f'ROS domain, 0-{cli.max_domain_id()} (the RTPS port formula); '
                         'default: claim a free one in 1-100')
     parser.add_argument('--quiet', action='store_true', help='no progress lines')
+    parser.add_argument('--profile', metavar='DIR',
+                        help='cProfile every process of the run (the launcher, each node '
+                        'or the container, the recorder) into DIR/<name>.prof, written when '
+                        'it stops; off by default (it slows the run)')
 
 
 def _add_supervision_arguments(parser: argparse.ArgumentParser) -> None:
@@ -88,6 +93,8 @@ def check(args: argparse.Namespace) -> tuple:
         cli.check_new_folder(args.record, '--record')
     if args.run_dir:
         cli.check_new_folder(args.run_dir, '--run-dir', may_exist=True)
+    if args.profile:
+        cli.check_new_folder(args.profile, '--profile', may_exist=True)
     if args.compose and args.on_node_exit == 'restart':
         raise ValueError('--on-node-exit restart needs separate processes, not --compose')
     if args.compose and args.manual_lifecycle:
@@ -109,4 +116,6 @@ def check(args: argparse.Namespace) -> tuple:
                                   peers=args.peer, whole_subnet=args.whole_subnet)
     except ValueError as exc:
         raise ValueError(f'--peer: {exc}') from None
+    if args.profile:        # every node's run_session (and the container) honours it
+        env[PROFILE_ENV] = os.path.abspath(args.profile)
     return scenario, env

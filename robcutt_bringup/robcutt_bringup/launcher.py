@@ -22,6 +22,10 @@ publishers' sequence numbers; in lockstep also steps without ground truth) are c
 in the summary (``missed_messages``, ``missing_steps``) and named in a warning;
 ``--strict`` turns them into exit code 5.
 
+``--profile DIR`` runs every process of the run under cProfile (off by default): the
+launcher writes ``DIR/bringup.prof``, each node ``DIR/<node>.prof`` (or the container
+``DIR/container.prof``), the recorder ``DIR/recorder.prof``, each when it stops.
+
 Ctrl-C / SIGTERM only set a flag that the run loop checks between two spins (the
 handler never raises inside rclpy); the nodes are stopped in order and the summary of
 the run so far is printed, marked interrupted.
@@ -43,6 +47,7 @@ from robcutt_bringup.run_options import add_run_arguments
 from robcutt_bringup.run_watch import drain, plain_spin, RunWatch
 from robcutt_bringup.supervisor import (GraphSession, Interrupted, RECORDER_STOP_TIMEOUT,
                                         spin, STOP_GRACE, STOP_TIMEOUT, Supervisor)
+from robcutt_ros.node_main import profiled
 
 # The parts (launch_args, launch_plan, start_order, supervisor, run_watch, run_summary)
 # are importable alone; these names stay importable from here too.
@@ -117,8 +122,14 @@ def main(argv=None) -> int:
     except ValueError as exc:
         print(f'bringup: {exc}', file=sys.stderr)
         return cli.EXIT_USAGE
-    seed = scenario.seed if args.seed is None else args.seed
     os.environ.update(env)
+    with profiled('bringup', folder=args.profile or ''):   # '': not $ROBCUTT_PROFILE
+        return _launch(args, scenario, env)
+
+
+def _launch(args, scenario, env: dict) -> int:
+    """Run the checked scenario through the graph; the exit code."""
+    seed = scenario.seed if args.seed is None else args.seed
     run_dir, nodes, recorder = prepare_run(args, scenario, seed)
     say = _say(args.quiet)
     peers = f' + {env["ROS_STATIC_PEERS"]}' if env.get('ROS_STATIC_PEERS') else ''

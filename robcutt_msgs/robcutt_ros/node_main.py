@@ -3,7 +3,7 @@
 * Ctrl-C / SIGTERM / external shutdown: exit 0 after destroying the node.
 * The launcher starts nodes so that they get SIGTERM when it dies.
 * A ``ValueError`` while building or starting the node (an invalid parameter, a bad
-  ``$ROBCUTT_EXECUTOR``): logged as fatal with its reason, exit 2.
+  ``$ROBCUTT_EXECUTOR`` or ``$ROBCUTT_PROFILE``): logged as fatal with its reason, exit 2.
 * Command line: ``--help`` prints the node's description, its parameters with the
   values of ``share/<package>/config/<node>.yaml`` and the exit codes, and exits 0; any
   other argument outside ``--ros-args ... [--]`` (a bad flag), or a malformed
@@ -20,13 +20,23 @@ signal (the C++ loop never runs the Python signal handlers), so nodes spin with
 ``spin_once`` in a loop: the handlers (Ctrl-C's KeyboardInterrupt, SIGTERM's shutdown)
 run between calls, at most ``SPIN_SLICE`` after the signal. Its subscription callbacks
 take the message only (no ``MessageInfo``), as every robcutt node does.
+
+Profiling (off by default): with ``ROBCUTT_PROFILE=DIR`` in the environment
+(``bringup --profile DIR`` sets it for every process it starts), the process runs under
+``cProfile`` from the node's construction to its stop, and writes ``DIR/<name>.prof``
+(``pstats``/``snakeviz`` format) on the shutdown path, right after the spin ends and
+before the node is destroyed, whichever way it ends (Ctrl-C, SIGTERM, a shutdown, an
+error). The file is written to a temporary name and renamed, so a reader never sees half
+of one. A restarted node writes ``DIR/<name>.<pid>.prof`` instead of overwriting.
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
+import cProfile
 import os
 import sys
-from typing import Callable, Mapping
+from typing import Callable, Iterator, Mapping
 
 import rclpy
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
@@ -37,6 +47,7 @@ EXECUTOR_ENV = 'ROBCUTT_EXECUTOR'
 EXECUTORS = ('events', 'single')
 DEFAULT_EXECUTOR = 'single'
 SPIN_SLICE = 0.02  # [s] longest wait inside one spin_once: the latency of a signal
+PROFILE_ENV = 'ROBCUTT_PROFILE'   # a folder: cProfile this process into <folder>/<name>.prof
 
 
 EXIT_OK = 0         # stopped by Ctrl-C, SIGTERM or a shutdown
@@ -119,6 +130,60 @@ def make_executor(kind: str | None = None, context=None) -> Executor:
     return SingleThreadedExecutor(context=context)
 
 
+def profile_folder(folder: str | None = None) -> str | None:
+    """Return the profile folder (``folder``, else ``$ROBCUTT_PROFILE``), created; or None.
+
+    Raises ValueError naming it if it cannot be created or written.
+    """
+    folder = folder if folder is not None else os.environ.get(PROFILE_ENV)
+    if not folder:
+        return None
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f'{PROFILE_ENV}={folder}: cannot create the folder: '
+                         f'{exc.strerror}') from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ValueError(f'{PROFILE_ENV}={folder}: folder is not writable')
+    return folder
+
+
+def profile_path(folder: str, name: str) -> str:
+    """``<folder>/<name>.prof``, or ``<folder>/<name>.<pid>.prof`` if that one exists."""
+    path = os.path.join(folder, f'{name}.prof')
+    if os.path.exists(path):
+        path = os.path.join(folder, f'{name}.{os.getpid()}.prof')
+    return path
+
+
+@contextlib.contextmanager
+def profiled(name: str, folder: str | None = None) -> Iterator[cProfile.Profile | None]:
+    """Run the block under cProfile if profiling is on; write the profile when it ends.
+
+    ``folder``: where (default ``$ROBCUTT_PROFILE``; neither: no profiler, yields None).
+    The profile is written when the block is left, by a return or any exception (Ctrl-C
+    included), so the caller's shutdown path runs after it and a stop that ends in a
+    SIGKILL still leaves the file.
+    """
+    folder = profile_folder(folder)
+    if folder is None:
+        yield None
+        return
+    profiler = cProfile.Profile()
+    profiler.enable()
+    try:
+        yield profiler
+    finally:
+        profiler.disable()
+        path = profile_path(folder, name)
+        try:
+            profiler.dump_stats(path + '.tmp')
+            os.replace(path + '.tmp', path)
+        except OSError as exc:
+            print(f'{name}: cannot write the profile {path}: {exc.strerror}',
+                  file=sys.stderr)
+
+
 def spin_until_shutdown(executor: Executor, context=None) -> None:
     """``executor.spin()`` that returns when the context shuts down (signal included)."""
     if isinstance(executor, SingleThreadedExecutor):
@@ -171,15 +236,18 @@ def run_session(name: str, factory: Callable[[], object],
     and rclpy shut down, whatever happened.
 
     Ctrl-C, SIGTERM or an external shutdown: 0. One of ``usage_errors`` (an invalid
-    parameter, a bad ``$ROBCUTT_EXECUTOR``): logged as fatal with its reason, 2.
+    parameter, a bad ``$ROBCUTT_EXECUTOR`` or ``$ROBCUTT_PROFILE``): logged as fatal with
+    its reason, 2. With ``$ROBCUTT_PROFILE`` the build and the spin run under cProfile
+    (:func:`profiled`).
     """
     node = None
     code = EXIT_OK
     try:
-        node = factory()
-        executor = executor_factory()
-        executor.add_node(node)
-        spin(node, executor)
+        with profiled(name):        # written before the node is destroyed
+            node = factory()
+            executor = executor_factory()
+            executor.add_node(node)
+            spin(node, executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except usage_errors as exc:
