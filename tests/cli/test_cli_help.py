@@ -128,6 +128,8 @@ def test_report_missing_bag_and_bad_options(tmp_path):
      'must be < 2*R_h'),
     ('bench_adrc_vs_pid', ['--seeds', 'x'], 'argument --seeds'),
     ('bench_inprocess_speed', ['--repeat', '0'], 'argument --repeat'),
+    ('bench_lockstep_speed', ['--profile', '/nonexistent/dir/p'],
+     '--profile /nonexistent/dir/p'),
 ])
 def test_sweep_and_bench_bad_values(tmp_path, executable, args, needle):
     proc = run('robcutt_bringup', executable, *args, cwd=tmp_path, timeout=60)

@@ -10,6 +10,7 @@ import subprocess
 
 import pytest
 
+from robcutt_bringup.bench.profile_report import categorize, report
 from robcutt_bringup.processes import executable_path
 from robcutt_bringup.scenario import load_scenario
 
@@ -53,7 +54,13 @@ def test_composed_run_writes_a_readable_profile_of_the_container(tmp_path):
     assert 0.9 * _steps() <= poses <= _steps() + 1
     assert _calls(stats, 'robcutt_control/nodes/fin_allocation_node.py', '_compute') == poses
     assert _calls(stats, 'robcutt_guidance/nodes/guidance_node.py', '_on_pose') == poses
-    assert stats.total_tt > 0
+    # the report's categories split the whole own time; the executor and our callbacks
+    # are both in it
+    parts = categorize(stats)
+    assert sum(parts.values()) == pytest.approx(stats.total_tt, rel=1e-9)
+    assert parts['our code (robcutt packages)'] > 0
+    assert parts['rclpy executor, wait set, callbacks dispatch'] > 0
+    assert 'container.prof' in report(str(folder)) and 'bringup.prof' in report(str(folder))
     launcher = pstats.Stats(str(folder / 'bringup.prof'))
     assert _calls(launcher, 'robcutt_bringup/launcher.py', '_launch') == 1
     assert summary['reached'] is False

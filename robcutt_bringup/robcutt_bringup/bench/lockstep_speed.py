@@ -1,7 +1,7 @@
 """``ros2 run robcutt_bringup bench_lockstep_speed``: lockstep speed through the ROS graph.
 
     bench_lockstep_speed [--scenario paper_n2] [--executor events|single] [--compose]
-                         [--json]
+                         [--profile DIR] [--json]
 
 Runs ``bringup --scenario paper_n2 --clock lockstep --json`` once (every node its own
 process, the vehicle stepping when the fin command for the current pose arrived) and
@@ -10,6 +10,9 @@ the launcher's summary (wall time includes start-up and shutdown of the nodes), 
 wall time per control step, and the CPU seconds all processes used per step. Targets:
 >= 10x with separate processes, >= 40x with ``--compose`` (every node in one container
 process). ``--executor`` sets the nodes' executor (``ROBCUTT_EXECUTOR``) for an A/B run.
+``--profile DIR`` runs it as ``bringup --profile DIR`` (every process under cProfile,
+which slows the run: its speed figures are not the benchmark's) and then prints where
+each process's time went (``bench.profile_report``).
 Compare with ``bench_inprocess_speed`` (the same closed loop without ROS).
 """
 from __future__ import annotations
@@ -30,6 +33,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = cli.parser('bench_lockstep_speed', __doc__.splitlines()[0], cli.BENCH_EXIT_CODES)
     parser.add_argument('--scenario', default='paper_n2')
     add_graph_options(parser)
+    parser.add_argument('--profile', metavar='DIR',
+                        help='profile every process into DIR (bringup --profile) and print '
+                        'where the time goes; slows the run')
     parser.add_argument('--json', action='store_true', help='also print the figures as JSON')
     return parser
 
@@ -39,12 +45,15 @@ def main(argv=None) -> int:
     executor_note = apply_executor(args)
     try:
         period = load_scenario(args.scenario).period     # [s] one control step
+        if args.profile:
+            cli.check_new_folder(args.profile, '--profile', may_exist=True)
     except ValueError as exc:
         print(f'bench_lockstep_speed: {exc}', file=sys.stderr)
         return 2
     print(machine_line())
     launch = Launch(['--scenario', args.scenario, '--clock', 'lockstep',
-                     *(['--compose'] if args.compose else [])])
+                     *(['--compose'] if args.compose else []),
+                     *(['--profile', args.profile] if args.profile else [])])
     print(f'command: {" ".join(launch.cmd)}{executor_note}', flush=True)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
@@ -73,6 +82,11 @@ def main(argv=None) -> int:
     target = 40 if args.compose else 10
     print(f"  target >= {target}x ({'composed' if args.compose else 'separate processes'}): "
           f"{'met' if sim / wall >= target else 'MISSED'}")
+    if args.profile:
+        from robcutt_bringup.bench.profile_report import report
+        print('profiled run (the figures above are slowed by cProfile); where the time '
+              'goes:')
+        print(report(args.profile))
     if args.json:
         print(json.dumps(out, indent=2))
     return 0
