@@ -7,6 +7,7 @@
 3. The launcher's monitor subscribes only to the topics of its summary, and still names a
    second publisher on the others (pose, efforts, applied_wrench), from the graph.
 """
+import gc
 import subprocess
 import time
 
@@ -47,6 +48,23 @@ class CountingPublisher:
         self.pub.publish(msg)
 
 
+def _close(nodes: list) -> None:
+    """Destroy the test's nodes, then its context."""
+    for n in reversed(nodes):
+        n.destroy_node()
+    rclpy.try_shutdown()
+
+
+@pytest.fixture(autouse=True)
+def _no_node_left():
+    """No node of a test stays in the domain's graph after it: a later launcher on this
+    domain (``--domain-id``) would refuse one with a robcutt node's name. A destroyed
+    lifecycle node stays in the graph until its object is collected (rclpy's lifecycle
+    services form reference cycles), so collect once the test's frame is gone."""
+    yield
+    gc.collect()
+
+
 def _feed(ctrl, k: int) -> None:
     sp, od = GuidanceSetpoint(), Odometry()
     for m in (sp, od):
@@ -59,10 +77,13 @@ def _feed(ctrl, k: int) -> None:
 def test_controller_state_only_while_somebody_subscribes():
     ns = unique_namespace('lean')
     rclpy.init(args=['--ros-args', '-r', f'__ns:=/{ns}', '-p', 'node.stale_timeout:=1e10'])
+    nodes = []
     try:
         ctrl = ControllerNode(DEPTH)
+        nodes.append(ctrl)
         ctrl.autostart()                    # managed: configure + activate (publishers made)
         listener = Node('lean_listener')
+        nodes.append(listener)
         executor = SingleThreadedExecutor()
         for n in (ctrl, listener):
             executor.add_node(n)
@@ -90,7 +111,7 @@ def test_controller_state_only_while_somebody_subscribes():
             [(k + 1) * 50_000_000 for k in range(10, 20)]
         assert all(s.channel == ControllerState.DEPTH and not s.safe for s in states)
     finally:
-        rclpy.try_shutdown()
+        _close(nodes)
 
 
 def _stamp(msg) -> int:
@@ -109,11 +130,14 @@ def test_applied_wrench_only_while_subscribed_and_at_every_nth_step(decimation):
     ns = unique_namespace('lean_wrench')
     rclpy.init(args=['--ros-args', '-r', f'__ns:=/{ns}', '-p', 'node.clock_mode:=lockstep',
                      '-p', f'node.applied_wrench_decimation:={decimation}'])
+    nodes = []
     try:
         vehicle = VehicleNode()
+        nodes.append(vehicle)
         vehicle.autostart()                  # managed: configure + activate
         h = vehicle._params.period
         listener = Node('lean_listener')
+        nodes.append(listener)
         executor = SingleThreadedExecutor()
         for n in (vehicle, listener):
             executor.add_node(n)
@@ -144,7 +168,7 @@ def test_applied_wrench_only_while_subscribed_and_at_every_nth_step(decimation):
         assert [last.force.x, last.force.z, last.torque.z] == plant.last_tau.tolist()
         sub.destroy()
     finally:
-        rclpy.try_shutdown()
+        _close(nodes)
 
 
 @pytest.mark.parametrize('value', ['0', '-2'])
@@ -161,10 +185,12 @@ def test_a_bad_applied_wrench_decimation_stops_the_vehicle_naming_it(value):
 def test_the_monitor_takes_only_its_summary_topics_and_checks_the_rest_from_the_graph():
     ns = unique_namespace('lean_monitor')
     rclpy.init(args=['--ros-args', '-r', f'__ns:=/{ns}'])
+    nodes = []
     try:
         monitor = GraphMonitor(EXPECTED_PUBLISHERS)
         intruder = Node('intruder', namespace=f'/{ns}')
         observer = Node('observer')
+        nodes += [monitor, intruder, observer]
         executor = SingleThreadedExecutor()
         for n in (monitor, intruder, observer):
             executor.add_node(n)
@@ -198,4 +224,4 @@ def test_the_monitor_takes_only_its_summary_topics_and_checks_the_rest_from_the_
             sorted((topics.POSE, topics.SURGE_EFFORT, topics.APPLIED_WRENCH))}
         assert monitor.foreign_messages() == {}       # none sent, none counted
     finally:
-        rclpy.try_shutdown()
+        _close(nodes)
