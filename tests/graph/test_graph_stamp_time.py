@@ -61,8 +61,14 @@ def context():
     rclpy.try_shutdown(context=ctx)
 
 
+# Not a robcutt node's name: these nodes stay in the domain's discovery data for a while,
+# and the launcher's domain guard of a later test on this domain must not take them for
+# a running graph.
+RENAME = ['--ros-args', '-r', '__node:=stamp_time_node']
+
+
 def _stamps_node(make, context):
-    node = make(context=context, namespace='stamp_time',
+    node = make(context=context, namespace='stamp_time', cli_args=RENAME,
                 parameter_overrides=[Parameter('node.time_source', value='stamps')])
     node.autostart()
     assert node.time_source == 'stamps' and node.active
@@ -156,7 +162,7 @@ def test_a_stamps_allocation_has_no_watchdog_timer_and_its_watchdog_runs_on_the_
 
 
 def test_the_clock_source_keeps_the_watchdog_timer(context):
-    alloc = FinAllocationNode(context=context, namespace='stamp_time')
+    alloc = FinAllocationNode(context=context, namespace='stamp_time', cli_args=RENAME)
     try:
         alloc.autostart()
         assert alloc.time_source == 'clock' and alloc.stamp_clock is None
@@ -202,8 +208,6 @@ def test_in_lockstep_the_clock_reaches_only_the_nodes_that_need_it(probe, tmp_pa
         [executable_path('robcutt_bringup', 'bringup'), '--quiet', '--scenario', 'paper_n2',
          '--clock', 'lockstep', '--record', str(tmp_path / 'bag'),
          '--markers', '--run-dir', str(run_dir), *launcher_domain(),
-         # the nodes of the tests above may still be in the domain's discovery data
-         '--allow-shared-domain',
          *(['--compose'] if compose else [])],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
