@@ -42,7 +42,8 @@ def drain(executor, monitor, quiet: float, limit: float, until=lambda: True,
             return
 
 
-def await_command(executor, monitor, stamp: int, lockstep: bool) -> None:
+def await_command(executor, monitor, stamp: int, lockstep: bool,
+                  period: float | None = None) -> None:
     """Let the fin command of the last step reach the monitor, before the stop.
 
     So the summary's last row holds it (as the in-process run's does). A dropped pose
@@ -50,13 +51,20 @@ def await_command(executor, monitor, stamp: int, lockstep: bool) -> None:
 
     In lockstep the vehicle holds after that step, so everything is already sent, but
     a monitor that fell behind may still have much of it queued (each subscription
-    gives one message per spin): wait until that step's ground truth is there and no
-    message came for ``QUIET`` s (at most 60 s). In real time the graph goes on: wait
-    for the command at most 1 s.
+    gives one message per spin), or not yet have it: a reliable reader that was
+    starved (stopped, or a full transport buffer) delivers nothing after a lost sample
+    until the writer repairs it, one heartbeat later, and the other topics go quiet
+    meanwhile. So wait until that step's ground truth is there, no step up to it lacks
+    its ground truth or (for a tracked pose) its fin command (``missing_steps``, with
+    the vehicle's ``period`` [s]), and no message came for ``QUIET`` s; at most 60 s.
+    In real time the graph goes on: wait for the command at most 1 s.
     """
     start = time.monotonic()
     if lockstep:
-        drain(executor, monitor, QUIET, 60.0, until=lambda: stamp in monitor.truth)
+        def complete() -> bool:
+            return stamp in monitor.truth and (
+                period is None or monitor.missing_steps(period, stamp) == 0)
+        drain(executor, monitor, QUIET, 60.0, until=complete)
         return
     while stamp not in monitor.commands and time.monotonic() - start < 1.0:
         if stamp not in monitor.measured and time.monotonic() - start > 0.3:
@@ -80,7 +88,7 @@ class RunWatch:
     def __init__(self, executor, monitor, lockstep: bool, period: float,
                  time_limit: float, say):
         self.executor, self.monitor, self.say = executor, monitor, say
-        self.lockstep = lockstep
+        self.lockstep, self.period = lockstep, period
         self.limit = time_limit - (0.5 * period if lockstep else 0.0)
         self.last_progress = self.last_check = time.monotonic()
         monitor.last_truth_wall = time.monotonic()
@@ -92,10 +100,10 @@ class RunWatch:
         """
         m = self.monitor
         if m.reached_stamp is not None:
-            await_command(self.executor, m, m.reached_stamp, self.lockstep)
+            await_command(self.executor, m, m.reached_stamp, self.lockstep, self.period)
             return 'target reached'
         if m.sim_time() >= self.limit:
-            await_command(self.executor, m, m.last_truth, self.lockstep)
+            await_command(self.executor, m, m.last_truth, self.lockstep, self.period)
             return 'time limit'
         if self.lockstep and time.monotonic() - m.last_truth_wall > STALL_TIMEOUT:
             print(f'bringup: WARNING: no new step for {STALL_TIMEOUT:.0f} s of wall time '

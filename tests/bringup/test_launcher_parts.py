@@ -221,6 +221,42 @@ def test_watch_lockstep_limit_is_half_a_period_early_and_a_stall_ends_the_run(ca
     assert 'no new step for 60 s of wall time at t = 19.97 s' in capsys.readouterr().err
 
 
+def test_lockstep_end_waits_for_a_fin_command_the_transport_delivers_late(monkeypatch):
+    """A starved reliable reader gets a lost sample only at the writer's next heartbeat,
+    and nothing after it before: the other topics go quiet first. The end of a lockstep
+    run waits for every step's fin command, not only for quiet."""
+    from robcutt_bringup.graph_monitor import GraphMonitor
+    h = 50_000_000
+    monitor = FakeMonitor()
+    monitor.first_truth, monitor.last_truth, monitor.received = 0, 4 * h, lambda: 0
+    monitor.resolve_pending = lambda final=False: None
+    monitor.missing_steps = lambda period, until=None: GraphMonitor.missing_steps(
+        monitor, period, until)
+    for k in range(5):
+        monitor.truth[k * h] = monitor.measured[k * h] = 'row'
+        monitor.commands[k * h] = 'command'
+    del monitor.commands[2 * h], monitor.commands[3 * h], monitor.commands[4 * h]
+    clock = {'t': 0.0}
+    monkeypatch.setattr(run_watch.time, 'monotonic', lambda: clock['t'])
+
+    class LateExecutor:
+        def spin_once(self, timeout_sec):
+            clock['t'] += timeout_sec
+            if clock['t'] >= 3.0:               # the heartbeat: the held samples arrive
+                for k in (2, 3, 4):
+                    monitor.commands[k * h] = 'command'
+
+    run_watch.await_command(LateExecutor(), monitor, 4 * h, lockstep=True, period=0.05)
+    assert 3.0 <= clock['t'] < 3.0 + run_watch.QUIET + 0.1
+    assert GraphMonitor.missing_steps(monitor, 0.05, 4 * h) == 0
+    # without the period (no step check) it stops at the first quiet moment, as before
+    del monitor.commands[4 * h]
+    clock['t'] = -10.0                          # the held sample would come at t = 3 s
+    run_watch.await_command(LateExecutor(), monitor, 4 * h, lockstep=True)
+    assert clock['t'] < -10.0 + run_watch.QUIET + 0.1
+    assert 4 * h not in monitor.commands
+
+
 # --- run_summary: warnings and exit codes ---
 
 def test_warn_missing_counts_every_missed_message(capsys):
