@@ -23,15 +23,12 @@ them. The 10 % bound after landing is the figure to read.
 from __future__ import annotations
 
 import argparse
-import datetime
 import json
-import platform
 import sys
-import time
 
 from robcutt_bringup import cli_options as cli
 from robcutt_bringup.bench import runner
-from robcutt_bringup.bench.runner import default_jobs, max_of, mean_of, run_many
+from robcutt_bringup.bench.runner import default_jobs, max_of, mean_of
 from robcutt_bringup.scenario import load_scenario
 
 NOISE_KEYS = ('sigma_xy', 'sigma_z', 'sigma_psi')
@@ -113,36 +110,23 @@ def plan(args) -> tuple:
     return keys, cases
 
 
-def _header(argv) -> str:
-    cmd = 'bench_fin_activity ' + ' '.join(argv if argv is not None else sys.argv[1:])
-    now = datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')
-    return (f'`{cmd.strip()}` on {platform.node()} ({platform.machine()}, '
-            f'{platform.processor() or platform.system()}, Python '
-            f'{platform.python_version()}), {now}')
-
-
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     if not cli.output_file_ok(args.json, '--json', 'bench_fin_activity'):
         return cli.EXIT_USAGE
     keys, cases = plan(args)
-    wall0 = time.perf_counter()
     try:
-        results = run_many(cases, args.jobs)
+        results, grouped, wall = runner.run_grouped(keys, cases, args.jobs)
     except ValueError as exc:
         print(f'bench_fin_activity: {exc}', file=sys.stderr)
         return 2
-    wall = time.perf_counter() - wall0
-    grouped: dict = {}
-    for key, result in zip(keys, results):
-        grouped.setdefault(key, []).append(result)
     rows = [(key, runner.aggregate(runs, FIGURES)) for key, runs in grouped.items()]
     print(runner.markdown_table(('scenario', 'gains', 'noise scale', 'F rate [Hz/s]'),
                                 COLUMNS, rows))
     print(f'\n{len(cases)} runs (seeds {args.seeds}) in {wall:.0f} s wall on {args.jobs} '
           'processes; in-process, default disturbances; at limit: share of the steps '
           '(efforts, whole run) or of the time after landing (fins, worst seed).')
-    print(_header(argv))
+    print(runner.command_header('bench_fin_activity', argv))
     if args.json:
         with open(args.json, 'w') as f:
             json.dump({'rows': [{'key': list(k), **a} for k, a in rows],

@@ -27,17 +27,14 @@ the gain choice argued in robcutt_guidance.integral_los.
 from __future__ import annotations
 
 import argparse
-import datetime
 import json
 import math
-import platform
 import sys
-import time
 
 from robcutt_bringup import cli_options as cli
 from robcutt_bringup.bench import runner
 from robcutt_bringup.bench.runner import (algorithm_overrides, default_jobs, LANDING_COLUMNS,
-                                          LANDING_FIGURES, max_of, mean_of, run_many)
+                                          LANDING_FIGURES, max_of, mean_of)
 from robcutt_guidance.helix import generate_helix, RIGHT_HANDED
 
 MODES = ('paper', 'integral')
@@ -135,14 +132,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _header(argv) -> str:
-    cmd = 'bench_guidance_modes ' + ' '.join(argv if argv is not None else sys.argv[1:])
-    now = datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')
-    return (f'`{cmd.strip()}` on {platform.node()} ({platform.machine()}, '
-            f'{platform.processor() or platform.system()}, Python '
-            f'{platform.python_version()}), {now}')
-
-
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     if not cli.output_file_ok(args.json, '--json', 'bench_guidance_modes'):
@@ -170,21 +159,16 @@ def main(argv=None) -> int:
                         cases.append((scenario, seed, tuple(
                             algorithm_overrides(law) + extra + [f'guidance.mode={mode}']),
                             limit))
-    wall0 = time.perf_counter()
     try:
-        results = run_many(cases, args.jobs)
+        results, grouped, wall = runner.run_grouped(keys, cases, args.jobs)
     except ValueError as exc:
         print(f'bench_guidance_modes: {exc}', file=sys.stderr)
         return 2
-    wall = time.perf_counter() - wall0
-    grouped: dict = {}
-    for key, result in zip(keys, results):
-        grouped.setdefault(key, []).append(result)
     rows = [(key, aggregate(runs)) for key, runs in grouped.items()]
     print(sweep_table(rows) if args.sweep else markdown_table(rows))
     print(f'\n{len(cases)} runs (seeds {seeds}) in {wall:.0f} s wall on {args.jobs} '
           f'processes; in-process, default tracking noise and disturbances.')
-    print(_header(argv))
+    print(runner.command_header('bench_guidance_modes', argv))
     if args.json:
         with open(args.json, 'w') as f:
             json.dump({'rows': [{'key': list(k), **a} for k, a in rows],

@@ -8,8 +8,12 @@ cluster (engine ``dask``: a ``LocalCluster``, or a real cluster's scheduler).
 """
 from __future__ import annotations
 
+import datetime
 import multiprocessing
 import os
+import platform
+import sys
+import time
 from typing import Callable, Iterable, Iterator, Sequence
 
 import numpy as np
@@ -128,6 +132,30 @@ def run_case(scenario: str, seed: int, overrides: Sequence[str] = (),
     out['sim_time_s'] = result.sim_time_s
     out['wall_time_s'] = result.wall_time_s
     return out
+
+
+def command_header(name: str, argv) -> str:
+    """Return the benchmark's command line, the machine and the date, as one line."""
+    cmd = f'{name} ' + ' '.join(argv if argv is not None else sys.argv[1:])
+    now = datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')
+    return (f'`{cmd.strip()}` on {platform.node()} ({platform.machine()}, '
+            f'{platform.processor() or platform.system()}, Python '
+            f'{platform.python_version()}), {now}')
+
+
+def run_grouped(keys: Sequence, cases: Sequence[tuple], jobs: int) -> tuple:
+    """Run the cases (:func:`run_many`) and group the results by their row key.
+
+    Returns (results in the order of ``cases``, {key: [results]} in first-seen order,
+    wall time [s]). ``keys[i]`` is the table row of ``cases[i]``.
+    """
+    wall0 = time.perf_counter()
+    results = run_many(cases, jobs)
+    wall = time.perf_counter() - wall0
+    grouped: dict = {}
+    for key, result in zip(keys, results):
+        grouped.setdefault(key, []).append(result)
+    return results, grouped, wall
 
 
 def default_jobs() -> int:
