@@ -11,10 +11,9 @@
 * rclpy raises from a take that races with the shutdown of the context; once the
   context is shutting down that is part of a clean stop, not a failure.
 
-Executor: ``ROBCUTT_EXECUTOR=events`` (default) uses rclpy's C++
-``rclpy.experimental.EventsExecutor``, ``single`` the ``SingleThreadedExecutor`` (what
-it gains, and the tests it passed before it became the default, are in the README's
-"Performance"). The events executor
+Executor: ``ROBCUTT_EXECUTOR=single`` (default) uses the ``SingleThreadedExecutor``,
+``events`` rclpy's C++ ``rclpy.experimental.EventsExecutor`` (opt-in; why it is not the
+default, and what it gains, is in the README's "Performance"). The events executor
 dispatches each message without rebuilding a wait set in Python, which is most of a
 node's CPU at 20 Hz (see ``bench_latency --micro``). Its ``spin()`` does not return on a
 signal (the C++ loop never runs the Python signal handlers), so nodes spin with
@@ -46,7 +45,7 @@ from robcutt_common.help_text import exit_codes_block, plain
 
 EXECUTOR_ENV = 'ROBCUTT_EXECUTOR'
 EXECUTORS = ('events', 'single')
-DEFAULT_EXECUTOR = 'events'
+DEFAULT_EXECUTOR = 'single'
 SPIN_SLICE = 0.02  # [s] longest wait inside one spin_once: the latency of a signal
 PROFILE_ENV = 'ROBCUTT_PROFILE'   # a folder: cProfile this process into <folder>/<name>.prof
 
@@ -121,7 +120,7 @@ def command_line(name: str, doc: str | None, args=None, *, package: str | None =
 
 
 def make_executor(kind: str | None = None, context=None) -> Executor:
-    """Make the executor named by ``kind`` (default: ``$ROBCUTT_EXECUTOR``, else events)."""
+    """Make the executor named by ``kind`` (default: ``$ROBCUTT_EXECUTOR``, else single)."""
     kind = kind or os.environ.get(EXECUTOR_ENV) or DEFAULT_EXECUTOR
     if kind not in EXECUTORS:
         raise ValueError(f'{EXECUTOR_ENV}={kind!r}: expected one of {EXECUTORS}')
