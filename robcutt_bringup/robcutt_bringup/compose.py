@@ -45,8 +45,8 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.utilities import remove_ros_args
 
 from robcutt_bringup import cli_options as cli
-from robcutt_ros.node_main import (make_executor, profile_folder, profiled,
-                                   spin_until_shutdown)
+from robcutt_ros.node_main import (arm_stop_deadline, dump_stacks_on_sigusr1, make_executor,
+                                   profile_folder, profiled, spin_until_shutdown)
 
 SETTLE = 0.3  # [s] a waited-for node's subscriptions unchanged this long: all discovered
 
@@ -238,6 +238,7 @@ def main(argv=None) -> int:
     except ValueError as exc:
         print(f'container: {exc}', file=sys.stderr)
         return 2
+    dump_stacks_on_sigusr1()
     rclpy.init(args=['container', *argv])
     nodes = []
     code = 0
@@ -253,6 +254,7 @@ def main(argv=None) -> int:
         if rclpy.ok():
             raise
     finally:
+        arm_stop_deadline()             # as a node process's stop (robcutt_ros.node_main)
         for node in reversed(nodes):
             node.destroy_node()
         rclpy.try_shutdown()

@@ -2,6 +2,14 @@
 
 * Ctrl-C / SIGTERM / external shutdown: exit 0 after destroying the node.
 * The launcher starts nodes so that they get SIGTERM when it dies.
+* A stop is bounded: once a node starts to stop (its spin has ended, or the vehicle's
+  handler took a signal), the process has ``STOP_DEADLINE`` to destroy its node and shut
+  rclpy down. Past it, it writes every thread's stack to stderr (its log under the
+  launcher) and exits 1 (``faulthandler.dump_traceback_later``), so a node whose launcher
+  died never lingers on a hung stop. The recorder has no such deadline: it drains and
+  closes its bag, which the launcher bounds with its own timeout.
+* ``kill -USR1 <pid>`` writes every thread's stack to stderr and the node goes on
+  (``faulthandler.register``): where a node that does not stop is stuck.
 * A ``ValueError`` while building or starting the node (an invalid parameter, a bad
   ``$ROBCUTT_EXECUTOR`` or ``$ROBCUTT_PROFILE``): logged as fatal with its reason, exit 2.
 * Command line: ``--help`` prints the node's description, its parameters with the
@@ -34,7 +42,9 @@ from __future__ import annotations
 import argparse
 import contextlib
 import cProfile
+import faulthandler
 import os
+import signal
 import sys
 from typing import Callable, Iterator, Mapping
 
@@ -48,14 +58,16 @@ EXECUTORS = ('events', 'single')
 DEFAULT_EXECUTOR = 'single'
 SPIN_SLICE = 0.02  # [s] longest wait inside one spin_once: the latency of a signal
 PROFILE_ENV = 'ROBCUTT_PROFILE'   # a folder: cProfile this process into <folder>/<name>.prof
+STOP_DEADLINE = 3.0  # [s] from the start of a node's stop to its exit, else stacks + exit 1
 
 
 EXIT_OK = 0         # stopped by Ctrl-C, SIGTERM or a shutdown
-EXIT_FAILED = 1     # unexpected error
+EXIT_FAILED = 1     # unexpected error, or a stop that outlived STOP_DEADLINE
 EXIT_USAGE = 2      # bad argument or invalid parameter (the reason on one line)
 NODE_EXIT_CODES = {
     EXIT_OK: 'stopped by Ctrl-C, SIGTERM or a shutdown (or --help)',
-    EXIT_FAILED: 'unexpected error',
+    EXIT_FAILED: f'unexpected error, or a stop that took over {STOP_DEADLINE:g} s (the '
+                 'stacks are in the log)',
     EXIT_USAGE: 'bad argument, malformed --ros-args or invalid parameter',
 }
 
@@ -184,6 +196,29 @@ def profiled(name: str, folder: str | None = None) -> Iterator[cProfile.Profile 
                   file=sys.stderr)
 
 
+_stop_armed = False
+
+
+def arm_stop_deadline(seconds: float | None = STOP_DEADLINE) -> None:
+    """Start the stop's deadline (once; later calls keep the first one).
+
+    If the process has not ended ``seconds`` after the first call, faulthandler writes
+    every thread's stack to stderr and exits 1; it covers the interpreter's exit too (up to
+    faulthandler's own teardown). ``None``: no deadline. For a process's ``main`` only: the
+    deadline is never cancelled.
+    """
+    global _stop_armed
+    if seconds is None or _stop_armed:
+        return
+    _stop_armed = True
+    faulthandler.dump_traceback_later(seconds, exit=True)
+
+
+def dump_stacks_on_sigusr1() -> None:
+    """``kill -USR1 <pid>``: every thread's stack to stderr; the process goes on."""
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
+
+
 def spin_until_shutdown(executor: Executor, context=None) -> None:
     """``executor.spin()`` that returns when the context shuts down (signal included)."""
     if isinstance(executor, SingleThreadedExecutor):
@@ -207,6 +242,7 @@ def run_node(name: str, factory: Callable[[], object], args=None,
                         exit_codes=exit_codes)
     if code is not None:
         return code
+    dump_stacks_on_sigusr1()
     # rclpy's own handlers (SignalHandlerOptions.ALL) turn SIGINT and SIGTERM into a
     # shutdown that wakes the executor; a Python-level handler would not run while the
     # executor waits in C++, so none is installed here.
@@ -229,7 +265,8 @@ def run_node(name: str, factory: Callable[[], object], args=None,
 def run_session(name: str, factory: Callable[[], object],
                 spin: Callable[[object, Executor], None],
                 executor_factory: Callable[[], Executor] = make_executor,
-                usage_errors: tuple = (ValueError,)) -> int:
+                usage_errors: tuple = (ValueError,),
+                stop_deadline: float | None = STOP_DEADLINE) -> int:
     """Build the node and its executor, spin, destroy the node; return the exit code.
 
     Called after ``rclpy.init``: ``spin(node, executor)`` runs, then the node is destroyed
@@ -238,7 +275,8 @@ def run_session(name: str, factory: Callable[[], object],
     Ctrl-C, SIGTERM or an external shutdown: 0. One of ``usage_errors`` (an invalid
     parameter, a bad ``$ROBCUTT_EXECUTOR`` or ``$ROBCUTT_PROFILE``): logged as fatal with
     its reason, 2. With ``$ROBCUTT_PROFILE`` the build and the spin run under cProfile
-    (:func:`profiled`).
+    (:func:`profiled`). From the end of the spin to the process's exit, ``stop_deadline``
+    holds (:func:`arm_stop_deadline`): call this from a process's ``main`` only.
     """
     node = None
     code = EXIT_OK
@@ -257,6 +295,7 @@ def run_session(name: str, factory: Callable[[], object],
         if rclpy.ok():
             raise
     finally:
+        arm_stop_deadline(stop_deadline)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

@@ -58,7 +58,7 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 from robcutt_bringup.recording import msgdef
 from robcutt_bringup.recording.bag_writer import BagWriter, DEFAULT_CHUNK_SIZE
 from robcutt_bringup.recording.sim_stamps import SimClockStamper
-from robcutt_ros.node_main import command_line, run_session
+from robcutt_ros.node_main import command_line, dump_stacks_on_sigusr1, run_session
 
 EXCLUDED_BY_DEFAULT = ('/rosout', '/parameter_events')
 CLOCK_TOPIC = '/clock'
@@ -347,6 +347,7 @@ def main(args=None) -> int:
                         exit_codes={2: 'bad argument or parameter, or the bag folder exists'})
     if code is not None:          # --help or a bad argument: no node, no bag folder
         return code
+    dump_stacks_on_sigusr1()
     # Our own SIGINT/SIGTERM handling: rclpy's would shut the context down before the
     # subscriptions are drained.
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
@@ -365,8 +366,10 @@ def main(args=None) -> int:
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     try:        # the session destroys the node, which closes the bag
+        # no stop deadline: the bag is finished whatever the drain takes (the launcher
+        # bounds it with RECORDER_STOP_TIMEOUT)
         return run_session('recorder', Recorder, spin, executor_factory=SingleThreadedExecutor,
-                           usage_errors=(FileExistsError, ValueError))
+                           usage_errors=(FileExistsError, ValueError), stop_deadline=None)
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)

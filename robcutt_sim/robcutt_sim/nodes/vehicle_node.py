@@ -62,7 +62,7 @@ from robcutt_msgs.msg import FinCommand, GuidanceSetpoint
 from robcutt_ros import qos
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.message_source import PublisherGuard
-from robcutt_ros.node_main import run_node
+from robcutt_ros.node_main import arm_stop_deadline, run_node
 from robcutt_ros.ros_params import log_summary, ParameterBinding
 from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
 from robcutt_sim.watchdog import select_command
@@ -489,8 +489,11 @@ def spin(node: VehicleNode, executor) -> None:
     (rclpy's own handler would shut the context down under a publish, so that a step's odometry
     went out and its pose did not); the node then exits 0.
     """
-    previous = {s: signal.signal(s, lambda signum, frame: _STOP.set())
-                for s in (signal.SIGINT, signal.SIGTERM)}
+    def on_signal(signum, frame) -> None:
+        _STOP.set()
+        arm_stop_deadline()    # the stop starts now: bounded (robcutt_ros.node_main)
+
+    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         while running() and not (node.active and node.finished()):
             if not node.active:
