@@ -31,15 +31,13 @@ measure of how busy the fins are.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
-import time
 
 from robcutt_bringup import cli_options as cli
 from robcutt_bringup.bench import runner
 from robcutt_bringup.bench.runner import (algorithm_overrides, default_jobs, LANDING_COLUMNS,
-                                          LANDING_FIGURES, mean_of, run_many)
+                                          LANDING_FIGURES, mean_of)
 from robcutt_bringup.scenario import load_scenario
 from robcutt_guidance.integral_los import MODES
 
@@ -133,22 +131,15 @@ def main(argv=None) -> int:
         return 2
     from robcutt_bringup.bench.resources import machine_line
     print(machine_line(), flush=True)
-    wall0 = time.perf_counter()
-    results = run_many(cases, args.jobs)
-    wall = time.perf_counter() - wall0
-    grouped: dict = {}
-    for key, result in zip(keys, results):
-        grouped.setdefault(key, []).append(result)
+    results, grouped, wall = runner.run_grouped(keys, cases, args.jobs)
     rows = [(key, aggregate(runs)) for key, runs in grouped.items()]
     print(markdown_table(rows))
     print(f'\n{len(cases)} runs (seeds {args.seeds}) in {wall:.0f} s wall on {args.jobs} '
           f'processes; in-process, default tracking noise in every condition; guidance '
           f'mode {args.guidance_mode}.')
     if args.json:
-        with open(args.json, 'w') as f:
-            json.dump({'rows': [{'scenario': k[0], 'condition': k[1], 'algorithm': k[2], **a}
-                                for k, a in rows],
-                       'runs': results, 'wall_time_s': wall}, f, indent=1)
+        runner.write_json(args.json, rows, results, wall,
+                          key_names=('scenario', 'condition', 'algorithm'))
     return 0
 
 

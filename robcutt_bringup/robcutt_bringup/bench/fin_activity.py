@@ -23,7 +23,6 @@ them. The 10 % bound after landing is the figure to read.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 from robcutt_bringup import cli_options as cli
@@ -128,9 +127,7 @@ def main(argv=None) -> int:
           '(efforts, whole run) or of the time after landing (fins, worst seed).')
     print(runner.command_header('bench_fin_activity', argv))
     if args.json:
-        with open(args.json, 'w') as f:
-            json.dump({'rows': [{'key': list(k), **a} for k, a in rows],
-                       'runs': results, 'wall_time_s': wall}, f, indent=1)
+        runner.write_json(args.json, rows, results, wall)
     return 0
 
 

@@ -27,7 +27,6 @@ the gain choice argued in robcutt_guidance.integral_los.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 
@@ -170,9 +169,7 @@ def main(argv=None) -> int:
           f'processes; in-process, default tracking noise and disturbances.')
     print(runner.command_header('bench_guidance_modes', argv))
     if args.json:
-        with open(args.json, 'w') as f:
-            json.dump({'rows': [{'key': list(k), **a} for k, a in rows],
-                       'runs': results, 'wall_time_s': wall}, f, indent=1)
+        runner.write_json(args.json, rows, results, wall)
     return 0
 
 

@@ -9,6 +9,7 @@ cluster (engine ``dask``: a ``LocalCluster``, or a real cluster's scheduler).
 from __future__ import annotations
 
 import datetime
+import json
 import multiprocessing
 import os
 import platform
@@ -156,6 +157,22 @@ def run_grouped(keys: Sequence, cases: Sequence[tuple], jobs: int) -> tuple:
     for key, result in zip(keys, results):
         grouped.setdefault(key, []).append(result)
     return results, grouped, wall
+
+
+def write_json(path: str, rows: Iterable[tuple], runs: list, wall_time_s: float,
+               key_names: Sequence[str] | None = None) -> None:
+    """Write a benchmark's ``--json`` file: its table rows, every run and the wall time.
+
+    ``rows`` are ``(key, figures)`` pairs (:func:`run_grouped` keys, :func:`aggregate`
+    dicts); a row's key is written as ``"key": [...]``, or with ``key_names`` as one field
+    per name. ``runs`` are the :func:`run_case` dicts, ``wall_time_s`` [s] the wall time of
+    the whole set.
+    """
+    def key_fields(key) -> dict:
+        return {'key': list(key)} if key_names is None else dict(zip(key_names, key))
+    with open(path, 'w') as f:
+        json.dump({'rows': [{**key_fields(k), **a} for k, a in rows],
+                   'runs': runs, 'wall_time_s': wall_time_s}, f, indent=1)
 
 
 def default_jobs() -> int:
