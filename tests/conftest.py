@@ -4,6 +4,8 @@ This runs before any test imports rclpy, so every rclpy context of the test proc
 and every node process a test starts (they inherit the environment) share one
 claimed ``ROS_DOMAIN_ID`` that no other run on this machine holds.
 """
+import pytest
+
 from robcutt_common.isolation import isolate_environment
 
 
@@ -14,3 +16,13 @@ def pytest_configure(config):
 
 def pytest_report_header(config):
     return f'robcutt: ROS_DOMAIN_ID={config.stash_domain_id}, discovery LOCALHOST'
+
+
+@pytest.fixture
+def context():
+    """An rclpy context of the test's own (on the run's domain), shut down after it."""
+    import rclpy
+    ctx = rclpy.context.Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.try_shutdown(context=ctx)

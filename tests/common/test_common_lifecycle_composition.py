@@ -1,7 +1,5 @@
 """Several managed nodes in one process on one executor (composition): the lifecycle
 base keeps no global state, and each node moves through its transitions alone."""
-import pytest
-import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
 from robcutt_control.nodes.controller_node import DEPTH, HEADING, SURGE, ControllerNode
@@ -9,14 +7,6 @@ from robcutt_control.nodes.fin_allocation_node import FinAllocationNode
 from robcutt_guidance.nodes.guidance_node import GuidanceNode
 from robcutt_guidance.nodes.path_generator_node import PathGeneratorNode
 from robcutt_sim.nodes.vehicle_node import VehicleNode
-
-
-@pytest.fixture
-def context():
-    ctx = rclpy.context.Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    rclpy.try_shutdown(context=ctx)
 
 
 def test_seven_managed_nodes_share_one_process_and_one_executor(context):

@@ -39,7 +39,8 @@ def test_bringup_ends_a_run_that_leaves_the_work_volume_naming_the_reason(tmp_pa
     assert '[ERROR]' in log and '< min 0.000 m - margin 0.100 m' in log
 
 
-def test_a_frozen_tracker_re_publishes_its_last_pose_and_lockstep_does_not_stall(tmp_path):
+def test_a_frozen_tracker_re_publishes_its_last_pose_and_lockstep_does_not_stall(tmp_path,
+                                                                                 context):
     """Lockstep, frozen from 0.5 s to 1.0 s (hold): the poses of the freeze carry the old
     stamp 0.45 s, nobody answers them and the vehicle steps on without waiting its 5 s
     lockstep timeout per step; the poses equal the in-process vehicle's."""
@@ -50,8 +51,6 @@ def test_a_frozen_tracker_re_publishes_its_last_pose_and_lockstep_does_not_stall
                                          'fin_command_publishers': 'freeze_probe'}}
     path = tmp_path / 'vehicle.params.yaml'
     path.write_text(yaml.safe_dump({'/**': {'ros__parameters': params}}))
-    context = rclpy.context.Context()
-    rclpy.init(context=context)
     node = rclpy.create_node('freeze_probe', namespace=ns, context=context)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
@@ -82,7 +81,6 @@ def test_a_frozen_tracker_re_publishes_its_last_pose_and_lockstep_does_not_stall
         proc.wait()
         executor.shutdown()
         node.destroy_node()
-        rclpy.try_shutdown(context=context)
     assert proc.returncode == 0, (tmp_path / 'vehicle.log').read_text()[-2000:]
     assert 'no fin command' not in (tmp_path / 'vehicle.log').read_text()   # no stall
     stamps = [stamp_to_ns(p.header.stamp.sec, p.header.stamp.nanosec) for p in poses]

@@ -12,7 +12,6 @@ import signal
 import subprocess
 
 import pytest
-import rclpy
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.parameter import Parameter
@@ -51,14 +50,6 @@ class Recorded:
 
     def publish(self, msg) -> None:
         self.sent.append(msg)
-
-
-@pytest.fixture
-def context():
-    ctx = rclpy.context.Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    rclpy.try_shutdown(context=ctx)
 
 
 # Not a robcutt node's name: these nodes stay in the domain's discovery data for a while,

@@ -3,7 +3,6 @@ import time
 
 import pytest
 import rclpy
-from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -24,14 +23,6 @@ def test_adapted_qos_follows_rosbag2():
                                              DurabilityPolicy.VOLATILE)
     q = adapted_qos([qos.CONTROL, best_effort], 100)
     assert q.reliability == ReliabilityPolicy.BEST_EFFORT
-
-
-@pytest.fixture
-def context():
-    ctx = Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    rclpy.try_shutdown(context=ctx)
 
 
 def spin_until(executor, condition, timeout=15.0):

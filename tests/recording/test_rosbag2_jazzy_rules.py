@@ -145,7 +145,7 @@ def test_rihs01_computed_here_matches_the_installed_hash(type_name):
     assert jazzy.rihs01(jazzy.installed_description(type_name)) == msgdef.type_hash(type_name)
 
 
-def test_rihs01_matches_what_rclpy_announces():
+def test_rihs01_matches_what_rclpy_announces(context):
     """The hash a publisher announces in the graph is the one the bag stores."""
     from geometry_msgs.msg import PoseStamped
     from robcutt_msgs.msg import HelicalPath
@@ -156,25 +156,20 @@ def test_rihs01_matches_what_rclpy_announces():
                'geometry_msgs/msg/PoseStamped': PoseStamped,
                'rosgraph_msgs/msg/Clock': Clock,
                'visualization_msgs/msg/MarkerArray': MarkerArray}
-    context = rclpy.context.Context()
-    rclpy.init(context=context)
-    try:
-        node = rclpy.create_node('rihs01_probe', context=context)
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
-        topics = {t: f'rihs01_{i}_{time.monotonic_ns()}' for i, t in enumerate(classes)}
-        for t, cls in classes.items():
-            node.create_publisher(cls, topics[t], 1)
-        announced = {}
-        deadline = time.monotonic() + 10.0
-        while len(announced) < len(classes) and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
-            for t, name in topics.items():
-                infos = node.get_publishers_info_by_topic(name)
-                if infos:
-                    announced[t] = str(infos[0].topic_type_hash)
-        assert set(announced) == set(classes)
-        for t, h in announced.items():
-            assert h == jazzy.rihs01(jazzy.installed_description(t)), t
-    finally:
-        rclpy.shutdown(context=context)
+    node = rclpy.create_node('rihs01_probe', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    topics = {t: f'rihs01_{i}_{time.monotonic_ns()}' for i, t in enumerate(classes)}
+    for t, cls in classes.items():
+        node.create_publisher(cls, topics[t], 1)
+    announced = {}
+    deadline = time.monotonic() + 10.0
+    while len(announced) < len(classes) and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+        for t, name in topics.items():
+            infos = node.get_publishers_info_by_topic(name)
+            if infos:
+                announced[t] = str(infos[0].topic_type_hash)
+    assert set(announced) == set(classes)
+    for t, h in announced.items():
+        assert h == jazzy.rihs01(jazzy.installed_description(t)), t

@@ -33,11 +33,9 @@ PUBLISHER = textwrap.dedent('''
 ''')
 
 
-def test_fin_command_crosses_processes():
+def test_fin_command_crosses_processes(context):
     topic = f'fin_command_dds_test_{int(time.time() * 1e6)}'
     publisher = subprocess.Popen([sys.executable, '-c', PUBLISHER, topic])
-    context = rclpy.context.Context()
-    rclpy.init(context=context)
     try:
         node = rclpy.create_node('fin_command_test_receiver', context=context)
         executor = SingleThreadedExecutor(context=context)
@@ -61,4 +59,3 @@ def test_fin_command_crosses_processes():
     finally:
         publisher.terminate()
         publisher.wait(timeout=10)
-        rclpy.try_shutdown(context=context)

@@ -127,13 +127,8 @@ def test_the_ranges_are_enforced_and_the_edge_of_an_open_bound_by_the_dataclass(
     assert result.successful and binding.value.lookahead == 0.45
 
 
-def test_an_override_outside_the_range_names_the_field_in_the_dataclass_words():
-    context = rclpy.context.Context()
-    rclpy.init(context=context)
-    try:
-        node = rclpy.create_node('g', context=context, parameter_overrides=[
-            Parameter('lookahead', value=-0.3)])
-        with pytest.raises(ValueError, match=r'lookahead = -0.3 m: must be > 0.0 m'):
-            ParameterBinding(node, LosParams)
-    finally:
-        rclpy.try_shutdown(context=context)
+def test_an_override_outside_the_range_names_the_field_in_the_dataclass_words(context):
+    node = rclpy.create_node('g', context=context, parameter_overrides=[
+        Parameter('lookahead', value=-0.3)])
+    with pytest.raises(ValueError, match=r'lookahead = -0.3 m: must be > 0.0 m'):
+        ParameterBinding(node, LosParams)
