@@ -15,14 +15,18 @@ H = 0.05          # control period [s]
 SUBSTEPS = 10
 
 
-def run_first_order(ctrl, b, reference, duration, x0=0.0, d=0.12, f=0.0, blocked_until=0.0):
-    """Closed loop; returns arrays t, x, applied effort.  ``blocked_until`` holds x."""
+def run_first_order(ctrl, b, reference, duration, x0=0.0, d=0.12, f=0.0, blocked_until=0.0,
+                    states=None):
+    """Closed loop; returns arrays t, x, applied effort.  ``blocked_until`` holds x;
+    ``states`` (a list) collects ``ctrl.state`` after every update."""
     x = x0
     rows = []
     for k in range(int(round(duration / H))):
         t = k * H
         ref = reference(t) if callable(reference) else reference
         tau = ctrl.update(ref, x)
+        if states is not None:
+            states.append(ctrl.state)
         if t >= blocked_until:
             for _ in range(SUBSTEPS):
                 x += H / SUBSTEPS * (b * tau - d * x + f)
@@ -50,6 +54,18 @@ def run_second_order(ctrl, b, reference, duration, y0=0.0, d=0.32, f=0.0, wrap=F
         rows.append((t + H, y, tau))
     a = np.array(rows)
     return a[:, 0], a[:, 1], a[:, 2]
+
+
+SURGE_B = 0.04    # surge plant gain of the windup tests [m/s^2 per N]
+
+
+def unreachable_surge_run(ctrl, duration):
+    """Surge asked for 0.5 m/s (beyond the effort limit's steady speed) for 10 s, then
+    for 0.08 m/s; returns t, u and the controller's state after every update."""
+    states = []
+    t, u, _ = run_first_order(ctrl, SURGE_B, lambda t: 0.5 if t < 10 else 0.08, duration,
+                              states=states)
+    return t, u, states
 
 
 HEADING_B = 0.45   # heading plant gain of the wrap tests [rad/s^2 per N m]

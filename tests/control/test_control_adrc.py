@@ -14,8 +14,9 @@ from robcutt_control.adrc import (AdrcParams, ControllerStateData, DepthADRC, He
                                   SurgeADRC)
 from robcutt_control.defaults import adrc_defaults, config_path
 
-from control_plants import (H, assert_turns_the_short_way, rotating_reference_run,
-                            run_first_order, run_second_order, settling_time)
+from control_plants import (assert_turns_the_short_way, rotating_reference_run,
+                            run_first_order, run_second_order, settling_time,
+                            unreachable_surge_run)
 
 # the package defaults: each channel's config/<channel>_controller.yaml (Table I)
 SURGE_DEFAULTS, HEADING_DEFAULTS, DEPTH_DEFAULTS = (adrc_defaults(c)
@@ -208,17 +209,7 @@ def test_no_windup_after_10s_blocked(cls, params, b, d, ref):
 
 def test_surge_no_windup_against_unreachable_reference():
     """0.5 m/s (unreachable: 1 N holds 0.33 m/s) for 10 s, then back to 0.08 m/s."""
-    c = SurgeADRC(SURGE_DEFAULTS)
-    states = []
-    u, rows = 0.0, []
-    for k in range(int(40 / H)):
-        ref = 0.5 if k * H < 10 else 0.08
-        tau = c.update(ref, u)
-        states.append(c.state)
-        for _ in range(10):
-            u += H / 10 * (0.04 * tau - 0.12 * u)
-        rows.append((k * H + H, u))
-    t, u = np.array(rows).T
+    t, u, states = unreachable_surge_run(SurgeADRC(SURGE_DEFAULTS), 40.0)
     after = t > 10
     # windup-free: speed falls back to 0.08 m/s once the reference does; at most the
     # undershoot of a fresh 0.08 m/s approach plus the 1 N braking limit

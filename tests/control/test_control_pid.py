@@ -13,7 +13,8 @@ from robcutt_control.pid import (
     DepthPID, HeadingPID, PidGains, PidParams, SurgePID, pole_placement)
 
 from control_plants import (H, assert_turns_the_short_way, rotating_reference_run,
-                            run_first_order, run_second_order, settling_time)
+                            run_first_order, run_second_order, settling_time,
+                            unreachable_surge_run)
 
 ROOT = Path(__file__).resolve().parents[2]
 TUNING = ROOT / 'robcutt_bringup' / 'config' / 'simulated_vehicle_gains.yaml'
@@ -210,17 +211,7 @@ def test_no_windup_after_10s_blocked(cls, node, b, d, ref):
 
 def test_surge_no_windup_against_unreachable_reference():
     """0.5 m/s (unreachable: 0.6 N holds 0.2 m/s) for 10 s, then back to 0.08 m/s."""
-    c = SurgePID(tuned('surge_controller'))
-    states = []
-    u, rows = 0.0, []
-    for k in range(int(60 / H)):
-        ref = 0.5 if k * H < 10 else 0.08
-        tau = c.update(ref, u)
-        states.append(c.state)
-        for _ in range(10):
-            u += H / 10 * (0.04 * tau - 0.12 * u)
-        rows.append((k * H + H, u))
-    t, u = np.array(rows).T
+    t, u, states = unreachable_surge_run(SurgePID(tuned('surge_controller')), 60.0)
     assert max(abs(s.zeta2) for s in states) <= 2.0 * 0.6
     assert settling_time(t, u, 0.08, 0.0016) <= 10 + 25
     assert u[t > 10].min() >= 0.08 * 0.9
