@@ -1,5 +1,6 @@
 """Run an installed executable as a user would, and check a bad-input answer."""
 import os
+import signal
 import subprocess
 
 from robcutt_bringup.processes import executable_path
@@ -12,6 +13,25 @@ def run(package, executable, *args, cwd=None, timeout=60, env=None):
     return subprocess.run([executable_path(package, executable), *args], cwd=cwd,
                           capture_output=True, text=True, timeout=timeout,
                           stdin=subprocess.DEVNULL, env=env)
+
+
+def interrupt(package, executable, *args, started, timeout=60):
+    """Start ``package executable args``, call ``started(proc)`` (it returns once the run
+    is under way), then send SIGINT (Ctrl-C) and wait up to ``timeout`` [s] for the exit.
+
+    Returns the CompletedProcess (text); the process is killed if anything fails first.
+    """
+    proc = subprocess.Popen([executable_path(package, executable), *args],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        started(proc)
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=timeout)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
 
 
 def assert_rejected(proc, *needles, code=2):

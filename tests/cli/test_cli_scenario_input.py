@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from cli_tools import BRINGUP, assert_rejected, error_line, run, write
+from cli_tools import BRINGUP, assert_rejected, error_line, interrupt, run, write
 
 # Each case starts an executable (a Python process importing rclpy): the slow tier.
 pytestmark = pytest.mark.slow
@@ -139,51 +139,31 @@ def test_bringup_record_exists_is_rejected_before_the_run(tmp_path):
 
 @pytest.mark.timeout(120)
 def test_simulate_ctrl_c_says_interrupted_and_writes_nothing(tmp_path):
-    import signal
-    import subprocess
-    import time
-
-    from robcutt_bringup.processes import executable_path
-    traj = tmp_path / 't.csv'
-    proc = subprocess.Popen([executable_path(BRINGUP, 'simulate'), '--scenario', 'paper_n2',
-                             '--time-limit', '86400', '--trajectory', str(traj)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
+    def started(proc):
         first = proc.stderr.readline()          # printed once the run starts (deadline:
         assert first.startswith('simulate: paper_n2, seed'), first   # the test timeout)
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert proc.returncode == 130, err
-    assert 'Traceback' not in err
-    assert 'simulate: interrupted' in err
-    assert out == '' and not traj.exists()
+    traj = tmp_path / 't.csv'
+    done = interrupt(BRINGUP, 'simulate', '--scenario', 'paper_n2', '--time-limit', '86400',
+                     '--trajectory', str(traj), started=started)
+    assert done.returncode == 130, done.stderr
+    assert 'Traceback' not in done.stderr
+    assert 'simulate: interrupted' in done.stderr
+    assert done.stdout == '' and not traj.exists()
 
 
 @pytest.mark.graph
 @pytest.mark.timeout(180)
 def test_bringup_ctrl_c_summary_says_interrupted(tmp_path):
-    import signal
-    import subprocess
-
-    from robcutt_bringup.processes import executable_path
-    proc = subprocess.Popen([executable_path(BRINGUP, 'bringup'), '--scenario', 'paper_n1',
-                             '--run-dir', str(tmp_path / 'run')],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
+    def started(proc):
         # The first progress line (after 10 s of wall time) means the graph is stepping.
         for line in proc.stderr:
             if line.startswith('  t = '):
                 break
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert proc.returncode == 130, err
-    assert 'Traceback' not in out + err
+    done = interrupt(BRINGUP, 'bringup', '--scenario', 'paper_n1',
+                     '--run-dir', str(tmp_path / 'run'), started=started)
+    out = done.stdout
+    assert done.returncode == 130, done.stderr
+    assert 'Traceback' not in out + done.stderr
     first = out.splitlines()[0]
     assert first.startswith('scenario paper_n1  seed 1') and 'outcome: interrupted' in first
     assert 'reached: False' in out
