@@ -10,10 +10,15 @@ import time
 
 import rclpy
 import yaml
+from geometry_msgs.msg import PoseStamped
 from rclpy.executors import SingleThreadedExecutor
 
 from robcutt_bringup.processes import executable_path
+from robcutt_common import topics
 from robcutt_common.conversions import stamp_to_ns
+from robcutt_guidance.helix_msg import helix_to_msg
+from robcutt_msgs.msg import GuidanceSetpoint, HelicalPath
+from robcutt_ros import qos
 
 
 class Probe:
@@ -179,6 +184,23 @@ def first_per_stamp(messages) -> dict:
     for m in messages:
         out.setdefault(stamp_to_ns(m.header.stamp.sec, m.header.stamp.nanosec), m)
     return out
+
+
+def guidance_io(probe, namespace: str, helix) -> tuple:
+    """Wire ``probe`` to the guidance node in ``namespace``: publish ``helix`` (a
+    :func:`generate_helix` result) on its latched path topic and collect its setpoints.
+
+    Returns (the setpoints, a list that fills as they arrive; the pose publisher).
+    """
+    got: list = []
+    probe.node.create_subscription(GuidanceSetpoint, f'/{namespace}/{topics.SETPOINT}',
+                                   got.append, qos.CONTROL)
+    path_pub = probe.node.create_publisher(HelicalPath, f'/{namespace}/{topics.HELICAL_PATH}',
+                                           qos.LATCHED)
+    pose_pub = probe.node.create_publisher(PoseStamped, f'/{namespace}/{topics.POSE}',
+                                           qos.CONTROL)
+    path_pub.publish(helix_to_msg(helix, HelicalPath().header))
+    return got, pose_pub
 
 
 GRAPH_NODES = (('path_generator', 'robcutt_guidance'), ('guidance', 'robcutt_guidance'),

@@ -65,6 +65,32 @@ def _no_node_left():
     gc.collect()
 
 
+def _stamp(msg) -> int:
+    return stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec)
+
+
+def _spin_until(executor, condition, timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, what
+        executor.spin_once(timeout_sec=0.05)
+
+
+def _listened(node, nodes: list, counted: str) -> tuple:
+    """Spin ``node`` beside a listener node (both kept in ``nodes`` for :func:`_close`),
+    the node's publisher attribute ``counted`` replaced by a CountingPublisher.
+
+    Returns (executor, listener).
+    """
+    listener = Node('lean_listener')
+    nodes.append(listener)
+    executor = SingleThreadedExecutor()
+    for n in (node, listener):
+        executor.add_node(n)
+    setattr(node, counted, CountingPublisher(getattr(node, counted)))
+    return executor, listener
+
+
 def _feed(ctrl, k: int) -> None:
     sp, od = GuidanceSetpoint(), Odometry()
     for m in (sp, od):
@@ -82,47 +108,26 @@ def test_controller_state_only_while_somebody_subscribes():
         ctrl = ControllerNode(DEPTH)
         nodes.append(ctrl)
         ctrl.autostart()                    # managed: configure + activate (publishers made)
-        listener = Node('lean_listener')
-        nodes.append(listener)
-        executor = SingleThreadedExecutor()
-        for n in (ctrl, listener):
-            executor.add_node(n)
-        ctrl.pub_state = CountingPublisher(ctrl.pub_state)
+        executor, listener = _listened(ctrl, nodes, 'pub_state')
         for k in range(10):                 # nobody subscribes to depth/state
             _feed(ctrl, k)
-        efforts = [stamp_to_ns(ctrl.last_outputs[0].header.stamp.sec,
-                               ctrl.last_outputs[0].header.stamp.nanosec)]
+        efforts = [_stamp(ctrl.last_outputs[0])]
         assert efforts == [10 * 50_000_000]          # the control path ran every step
         assert ctrl.pub_state.sent == 0
         states = []
         listener.create_subscription(ControllerState, f'/{ns}/{topics.DEPTH_STATE}',
                                      states.append, qos.CONTROL)
-        deadline = time.monotonic() + 20
-        while ctrl.pub_state.get_subscription_count() == 0:
-            assert time.monotonic() < deadline, 'the state subscription never matched'
-            executor.spin_once(timeout_sec=0.05)
+        _spin_until(executor, lambda: ctrl.pub_state.get_subscription_count() > 0, 20,
+                    'the state subscription never matched')
         for k in range(10, 20):
             _feed(ctrl, k)
         assert ctrl.pub_state.sent == 10
-        deadline = time.monotonic() + 20
-        while len(states) < 10 and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
-        assert [stamp_to_ns(s.header.stamp.sec, s.header.stamp.nanosec) for s in states] == \
-            [(k + 1) * 50_000_000 for k in range(10, 20)]
+        _spin_until(executor, lambda: len(states) >= 10, 20,
+                    'fewer than 10 states arrived within 20 s')
+        assert [_stamp(s) for s in states] == [(k + 1) * 50_000_000 for k in range(10, 20)]
         assert all(s.channel == ControllerState.DEPTH and not s.safe for s in states)
     finally:
         _close(nodes)
-
-
-def _stamp(msg) -> int:
-    return stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec)
-
-
-def _spin_until(executor, condition, timeout: float, what: str) -> None:
-    deadline = time.monotonic() + timeout
-    while not condition():
-        assert time.monotonic() < deadline, what
-        executor.spin_once(timeout_sec=0.05)
 
 
 @pytest.mark.parametrize('decimation', [1, 3])
@@ -136,12 +141,7 @@ def test_applied_wrench_only_while_subscribed_and_at_every_nth_step(decimation):
         nodes.append(vehicle)
         vehicle.autostart()                  # managed: configure + activate
         h = vehicle._params.period
-        listener = Node('lean_listener')
-        nodes.append(listener)
-        executor = SingleThreadedExecutor()
-        for n in (vehicle, listener):
-            executor.add_node(n)
-        vehicle.pub_wrench = CountingPublisher(vehicle.pub_wrench)
+        executor, listener = _listened(vehicle, nodes, 'pub_wrench')
         for _ in range(12):                  # nobody subscribes to applied_wrench
             vehicle.advance()
         assert vehicle.pub_wrench.sent == 0

@@ -8,7 +8,7 @@ from nav_msgs.msg import Odometry, Path
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
-from graph_tools import first_per_stamp, start_node, stop, unique_namespace
+from graph_tools import first_per_stamp, guidance_io, start_node, stop, unique_namespace
 from robcutt_common import topics
 from robcutt_ros import qos
 from robcutt_common.conversions import ns_to_stamp, quaternion_to_yaw, stamp_to_ns, yaw_to_quaternion
@@ -19,7 +19,6 @@ from robcutt_control.allocation.allocator import FinAllocator
 from robcutt_control.allocation.rate_limit import FinRateLimiter
 from robcutt_guidance.helix import generate_helix
 from robcutt_guidance.los import LosGuidance, LosParams
-from robcutt_guidance.helix_msg import helix_to_msg
 from robcutt_msgs.msg import ControllerState, FinCommand, GuidanceSetpoint, HelicalPath
 from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
 
@@ -36,14 +35,7 @@ def test_guidance_node_equals_los_guidance(probe, tmp_path):
     ns = unique_namespace('guidance')
     proc = start_node('robcutt_guidance', 'guidance', ns, {}, tmp_path)
     try:
-        node = probe.node
-        got = []
-        node.create_subscription(GuidanceSetpoint, f'/{ns}/{topics.SETPOINT}', got.append,
-                                 qos.CONTROL)
-        path_pub = node.create_publisher(HelicalPath, f'/{ns}/{topics.HELICAL_PATH}',
-                                         qos.LATCHED)
-        pose_pub = node.create_publisher(PoseStamped, f'/{ns}/{topics.POSE}', qos.CONTROL)
-        path_pub.publish(helix_to_msg(HELIX, HelicalPath().header))
+        got, pose_pub = guidance_io(probe, ns, HELIX)
         # a vehicle on a spiral towards the helix
         rng = np.random.default_rng(3)
         poses = [(0.6 + 0.01 * k + rng.normal(0, 0.005), 0.7 + 0.008 * k, 0.35) for k in

@@ -7,16 +7,13 @@ import pytest
 from geometry_msgs.msg import PoseStamped
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'graph'))
-from graph_tools import Probe, first_per_stamp, start_node, stop, unique_namespace  # noqa: E402
+from graph_tools import (Probe, first_per_stamp, guidance_io, start_node, stop,  # noqa: E402
+                         unique_namespace)
 
-from robcutt_common import topics  # noqa: E402
-from robcutt_ros import qos  # noqa: E402
 from robcutt_common.conversions import (ns_to_seconds, ns_to_stamp, quaternion_to_yaw,  # noqa: E402
                                         yaw_to_quaternion)
 from robcutt_guidance.helix import generate_helix  # noqa: E402
 from robcutt_guidance.integral_los import GuidanceParams, make_guidance  # noqa: E402
-from robcutt_guidance.helix_msg import helix_to_msg  # noqa: E402
-from robcutt_msgs.msg import GuidanceSetpoint, HelicalPath  # noqa: E402
 
 pytestmark = pytest.mark.graph
 
@@ -52,14 +49,7 @@ def test_guidance_node_integral_mode_equals_the_pure_module(probe, tmp_path):
     proc = start_node('robcutt_guidance', 'guidance', ns, {'mode': 'integral'}, tmp_path)
     seq = poses()
     try:
-        node = probe.node
-        got = []
-        node.create_subscription(GuidanceSetpoint, f'/{ns}/{topics.SETPOINT}', got.append,
-                                 qos.CONTROL)
-        path_pub = node.create_publisher(HelicalPath, f'/{ns}/{topics.HELICAL_PATH}',
-                                         qos.LATCHED)
-        pose_pub = node.create_publisher(PoseStamped, f'/{ns}/{topics.POSE}', qos.CONTROL)
-        path_pub.publish(helix_to_msg(HELIX, HelicalPath().header))
+        got, pose_pub = guidance_io(probe, ns, HELIX)
 
         def pose_msg(k):
             x, y, z, psi = seq[k]
