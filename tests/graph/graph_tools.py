@@ -47,14 +47,28 @@ class Probe:
         rclpy.try_shutdown(context=self.context)
 
 
-def call_service(probe, proc, srv_type, name: str, request):
+def call_service(probe, proc, srv_type, name: str, request, timeout: float = 30.0):
     """Call service ``name`` from the probe once it is ready; the response (node process
-    ``proc`` must stay up)."""
+    ``proc`` must stay up).
+
+    A request unanswered for ``ATTEMPT`` s is sent again, as the launcher's lifecycle driver
+    does: ``service_is_ready()`` says the client matched the server, not that the server
+    matched the client's reply reader, and on a loaded machine the reply can go out before
+    it has, and is lost (a CI run waited 10 s for one ``get_parameters`` answer). The
+    requests of these tests are idempotent (a get, or a set to one value).
+    """
+    from robcutt_bringup.lifecycle_driver import ATTEMPT
     client = probe.node.create_client(srv_type, name)
-    assert probe.spin_until(lambda: client.service_is_ready(), 20, [proc])
-    future = client.call_async(request)
-    assert probe.spin_until(future.done, 10, [proc])
-    return future.result()
+    deadline = time.monotonic() + timeout
+    assert probe.spin_until(client.service_is_ready, timeout, [proc]), f'{name}: not ready'
+    while True:
+        future = client.call_async(request)
+        wait = min(ATTEMPT, deadline - time.monotonic())
+        if probe.spin_until(future.done, max(0.0, wait), [proc]):
+            return future.result()
+        client.remove_pending_request(future)
+        assert time.monotonic() < deadline, f'{name}: no answer within {timeout} s'
+
 
 
 def start_node(package: str, executable: str, namespace: str, params: dict, tmp_path,

@@ -7,7 +7,7 @@ from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from std_msgs.msg import Header
 
-from graph_tools import start_node, stop, unique_namespace
+from graph_tools import call_service, start_node, stop, unique_namespace
 from robcutt_common import topics
 from robcutt_ros import qos
 from robcutt_common.conversions import ns_to_stamp, stamp_to_ns
@@ -21,13 +21,10 @@ AXIS, R, TARGET, START = (2.3, 2.0), 1.1, (2.3, 0.9, 0.6), (0.498, 0.592, 0.348)
 
 
 def _set(probe, proc, node, name, value):
-    client = probe.node.create_client(SetParameters, f'{node}/set_parameters')
-    assert probe.spin_until(client.service_is_ready, 20, [proc])
     param = Parameter(name=name, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
                                                       double_value=value))
-    future = client.call_async(SetParameters.Request(parameters=[param]))
-    assert probe.spin_until(future.done, 10, [proc])
-    return future.result().results[0]
+    return call_service(probe, proc, SetParameters, f'{node}/set_parameters',
+                        SetParameters.Request(parameters=[param])).results[0]
 
 
 def test_set_lookahead_on_the_running_guidance_keeps_the_progress(probe, tmp_path):
