@@ -122,6 +122,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from robcutt_common.angles import wrap_to_pi
 from robcutt_common.spec import param, validate
 from robcutt_guidance.angles import wrap_to_2pi
 from robcutt_guidance.helix import AXIS_TOLERANCE, Helix
@@ -155,10 +156,22 @@ class IntegralParams:
                                         min=0.0)
     max_step: float = param(0.25, 'longest pose interval integrated at once', 's',
                             min=0.0, min_exclusive=True)
-    velocity_filter: float = param(1.0, 'time constant tau_v of the ground-velocity filter',
+    velocity_filter: float = param(1.0, 'time constant tau_v of the filter w^2/(s+w)^2, '
+                                   'w = 1/tau_v, of the ground velocity and its regressors',
                                    's', min=0.0, min_exclusive=True)
-    current_filter: float = param(20.0, 'time constant tau_c of the measured current c_m; '
-                                  '0 disables it (the adaptive estimate alone)', 's', min=0.0)
+    current_gain: float = param(0.1, 'gain lambda_c of the measured current (c_x, c_y); '
+                                '0 disables the whole drift measurement', '1/s', min=0.0)
+    surge_gain: float = param(0.2, 'gain lambda_u of the measured ground speed along the '
+                              'heading', '1/s', min=0.0)
+    sway_gain: float = param(40.0, 'gain lambda_K of the measured sway coefficient K',
+                             's', min=0.0)
+    sway_time_constant: float = param(4.0, 'time constant tau_s of the sway lag behind the '
+                                      'yaw rate (the vehicle\'s m22/d22, eq. 1)', 's',
+                                      min=0.0, min_exclusive=True)
+    sway_coefficient_max: float = param(0.5, 'bound on the sway coefficient, 0 <= K <= this '
+                                        '(projection)', 'm', min=0.0)
+    under_way: float = param(0.5, 'the drift is measured while the filtered ground speed '
+                             'exceeds this fraction of u_d', '1', min=0.0)
 
     def __post_init__(self):
         validate(self)
@@ -186,6 +199,8 @@ class Compensation:
     current: tuple = (0.0, 0.0)    # c_hat + c_m: the earth-frame drift the crab uses [m/s]
     crab: float = 0.0              # heading correction, psi_d = chi_d - crab [rad]
     current_measured: tuple = (0.0, 0.0)  # c_m, its measured part [m/s]
+    sway_coefficient: float = 0.0  # K, the measured sway v = -K r_s [m]
+    surge_measured: float = 0.0    # u_m, the measured ground speed along the heading [m/s]
     depth_correction: float = 0.0  # c_z, z_d = z_d(line 9) + c_z [m]
     heading_saturated: bool = False  # crab at crab_max, or an estimate at drift_max
     depth_saturated: bool = False    # |c_z| at depth_correction_max
@@ -270,45 +285,87 @@ class IntegralLosGuidance:
         self.theta = [0.0, 0.0, 0.0]     # (b, c_x, c_y) [m/s]
         self.depth_correction = 0.0      # c_z [m]
         self._t = None                   # stamp of the last pose [s]
-        self._pf = None                  # filtered position (x, y) [m]
-        self._vf = [0.0, 0.0]            # filtered ground velocity (x, y) [m/s]
+        self._gap = False                # the last interval was longer than max_step
         self.current_measured = [0.0, 0.0]   # c_m (x, y) [m/s]
+        self.surge_measured = 0.0        # u_m, ground speed along the heading [m/s]
+        self.sway_coefficient = 0.0      # K, sway v = -K r_s [m]
+        self._psi = None                 # heading of the last pose [rad]
+        self._rs = 0.0                   # r_s, the yaw rate through the sway lag [rad/s]
+        self._raw = None                 # (x, y, integrals of the regressors) [m, s, m]
+        self._pf = None                  # their filter states w^2/(s+w)^2 ...
+        self._vf = None                  # ... and its derivative
         self.engaged = False             # came within engage_band of the circle (latched)
 
     def _step(self, t: float | None) -> float:
+        self._gap = False
         if t is None or self._t is None:
             dt = 0.0
         else:
-            dt = min(max(t - self._t, 0.0), self.integral.max_step)
+            dt = max(t - self._t, 0.0)
+            self._gap = dt > self.integral.max_step
+            dt = min(dt, self.integral.max_step)
         if t is not None:
             self._t = t
         return dt
 
-    def _measure_current(self, x: float, y: float, psi: float | None, u_d: float,
-                         dt: float, active: bool) -> None:
+    def _measure_drift(self, x: float, y: float, psi: float | None, u_d: float,
+                       dt: float, running: bool) -> None:
+        """One step of the drift measurement (module docstring, "The measured drift")."""
         ip = self.integral
-        if ip.current_filter <= 0.0 or psi is None:
+        if ip.current_gain <= 0.0 or psi is None:
             return
-        if self._pf is None:
-            self._pf, self._vf = [x, y], [0.0, 0.0]
+        if self._psi is None or self._gap or dt <= 0.0:
+            if self._psi is None or self._gap:      # (re)start every filter together
+                self._psi, self._rs = psi, 0.0
+                self._raw = [x, y] + [0.0] * 7
+                self._pf, self._vf = list(self._raw), [0.0] * 9
             return
+        dpsi = wrap_to_pi(psi - self._psi)
+        self._psi = psi
+        self._rs += min(dt / ip.sway_time_constant, 1.0) * (dpsi / dt - self._rs)
+        c, s = math.cos(psi), math.sin(psi)
+        nx, ny = -s, c                                       # n(psi), to starboard
+        raw = self._raw
+        raw[0], raw[1] = x, y
+        for i, q in enumerate((c, s, self._rs * nx, self._rs * ny,
+                               nx * nx, nx * ny, ny * ny), start=2):
+            raw[i] += q * dt                                 # integral of the regressor
         w = 1.0 / ip.velocity_filter
-        for i, p in enumerate((x, y)):          # semi-implicit Euler of the filter
-            self._vf[i] += dt * (w * w * (p - self._pf[i]) - 2.0 * w * self._vf[i])
-            self._pf[i] += dt * self._vf[i]
-        if not active:
+        pf, vf = self._pf, self._vf
+        for i in range(9):                                   # semi-implicit Euler
+            vf[i] += dt * (w * w * (raw[i] - pf[i]) - 2.0 * w * vf[i])
+            pf[i] += dt * vf[i]
+        speed = math.hypot(vf[0], vf[1])
+        if not running or speed < ip.under_way * u_d:
             return
-        k = min(dt / ip.current_filter, 1.0)
-        for i, heading in enumerate((math.cos(psi), math.sin(psi))):
-            drift = self._vf[i] - u_d * heading
-            self.current_measured[i] = _clamp(
-                self.current_measured[i] + k * (drift - self.current_measured[i]),
-                ip.drift_max)
+        cols = ((vf[2], vf[3]), (-vf[4], -vf[5]), (vf[6], vf[7]), (vf[7], vf[8]))
+        est = [self.surge_measured, self.sway_coefficient, *self.current_measured]
+        ex = vf[0] - sum(e * col[0] for e, col in zip(est, cols))
+        ey = vf[1] - sum(e * col[1] for e, col in zip(est, cols))
+        gains = (ip.surge_gain, ip.sway_gain, ip.current_gain, ip.current_gain)
+        new = [e + g * (col[0] * ex + col[1] * ey) * dt
+               for e, g, col in zip(est, gains, cols)]
+        self.surge_measured = min(max(new[0], 0.0), 2.0 * u_d)
+        self.sway_coefficient = min(max(new[1], 0.0), ip.sway_coefficient_max)
+        self.current_measured = [_clamp(v, ip.drift_max) for v in new[2:]]
+
+    def _ground_speed(self, u_d: float) -> float:
+        """u_g [m/s]: the measured ground speed along the heading, u_d before a measurement."""
+        if self.surge_measured <= 0.0:
+            return u_d
+        return max(self.surge_measured, self.integral.under_way * u_d)
+
+    def _sway(self, u_g: float) -> float:
+        """b_m = -K r_p [m/s]: the measured sway on the helix, r_p = s u_g / R^H [rad/s]."""
+        return -self.sway_coefficient * self.helix.sign * u_g / self.helix.radius
 
     def _crab(self, chi_d: float, u_d: float, theta: list) -> tuple:
         """Return (crab [rad], at crab_max, b + c_n [m/s]) for the drift (theta + c_m)."""
         ip = self.integral
-        b = theta[0]
+        if not self.engaged:
+            return 0.0, False, 0.0
+        u_g = self._ground_speed(u_d)
+        b = theta[0] + (self._sway(u_g) if u_d > 0.0 else 0.0)
         cx = theta[1] + self.current_measured[0]
         cy = theta[2] + self.current_measured[1]
         sin_c, cos_c = math.sin(chi_d), math.cos(chi_d)
@@ -338,7 +395,7 @@ class IntegralLosGuidance:
             self.engaged = True
         active = following and self.engaged and off <= self.params.lookahead
         chi_d = out.psi_d
-        self._measure_current(x, y, psi, u_d, dt, active)
+        self._measure_drift(x, y, psi, u_d, dt, not out.reached and u_d > 0.0)
         crab, crab_saturated, v_perp = self._crab(chi_d, u_d, self.theta)
         psi_d = wrap_to_2pi(chi_d - crab)
         depth_saturated = abs(self.depth_correction) >= ip.depth_correction_max
@@ -348,10 +405,12 @@ class IntegralLosGuidance:
             self._integrate_depth(z, out.alpha_total, dt)
         drift_saturated = any(abs(v) >= ip.drift_max for v in self.theta)
         comp = Compensation(
-            drift_lateral=self.theta[0],
+            drift_lateral=self.theta[0] + (self._sway(self._ground_speed(u_d))
+                                          if self.engaged and u_d > 0.0 else 0.0),
             current=(self.theta[1] + self.current_measured[0],
                      self.theta[2] + self.current_measured[1]), crab=crab,
             current_measured=tuple(self.current_measured),
+            sway_coefficient=self.sway_coefficient, surge_measured=self.surge_measured,
             depth_correction=self.depth_correction,
             heading_saturated=crab_saturated or drift_saturated,
             depth_saturated=depth_saturated, active=active and dt > 0.0,

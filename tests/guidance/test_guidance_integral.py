@@ -106,7 +106,7 @@ def make(hand=LEFT_HANDED, turns=2, **integral):
 @HANDS
 def test_outward_error_turns_the_heading_inward(hand):
     """Held outside the circle, the estimate grows and the heading turns toward the axis."""
-    h, g = make(hand, current_filter=0.0)
+    h, g = make(hand, current_gain=0.0)
     s, t = 1.0, 0.0
     first = None
     for _ in range(400):
@@ -126,7 +126,7 @@ def test_outward_error_turns_the_heading_inward(hand):
 
 def test_estimate_integrates_the_cross_track_error_at_the_gain():
     """One step adds k * phi(chi_p) * Delta*y_e/sqrt(Delta^2+y_e^2) * dt."""
-    h, g = make(LEFT_HANDED, gain=0.01, current_filter=0.0)
+    h, g = make(LEFT_HANDED, gain=0.01, current_gain=0.0)
     s = 1.0
     g.update(*on_path(h, s, 0.04), 0.0)          # first pose: dt = 0
     assert g.theta == [0.0, 0.0, 0.0]
@@ -141,8 +141,8 @@ def test_estimate_integrates_the_cross_track_error_at_the_gain():
 
 
 def test_long_gap_counts_as_max_step():
-    h, g1 = make(LEFT_HANDED, max_step=0.25, current_filter=0.0)
-    _, g2 = make(LEFT_HANDED, max_step=0.25, current_filter=0.0)
+    h, g1 = make(LEFT_HANDED, max_step=0.25, current_gain=0.0)
+    _, g2 = make(LEFT_HANDED, max_step=0.25, current_gain=0.0)
     p = on_path(h, 1.0, 0.04)
     g1.update(*p, 0.0)
     g1.update(*p, 10.0)      # a 10 s gap
@@ -213,7 +213,7 @@ def test_crab_relation_solves_the_course_keeping_kinematics():
 def test_along_current_in_the_crab_is_bounded():
     """An estimate of the current along the course beyond along_current_max * u_d counts
     as that bound in the crab relation."""
-    h, g = make(LEFT_HANDED, along_current_max=0.5, current_filter=0.0, crab_max=1.5)
+    h, g = make(LEFT_HANDED, along_current_max=0.5, current_gain=0.0, crab_max=1.5)
     out = g.update(*on_path(h, 1.0), 0.0)
     chi = out.chi_d
     n, t = (-math.sin(chi), math.cos(chi)), (math.cos(chi), math.sin(chi))
@@ -248,7 +248,7 @@ def test_reset_on_a_new_path(hand):
 
 def test_anti_windup_while_the_heading_correction_is_saturated():
     """At crab_max the estimate stops growing; when the error reverses it unwinds at once."""
-    h, g = make(LEFT_HANDED, gain=0.05, crab_max=0.1, current_filter=0.0)
+    h, g = make(LEFT_HANDED, gain=0.05, crab_max=0.1, current_gain=0.0)
     t, s = 0.0, 1.0
     perps = []
     for k in range(2000):
@@ -273,7 +273,7 @@ def test_anti_windup_while_the_heading_correction_is_saturated():
 
 
 def test_projection_bounds_every_estimate():
-    h, g = make(LEFT_HANDED, gain=5.0, crab_max=1.5, drift_max=0.01, current_filter=0.0)
+    h, g = make(LEFT_HANDED, gain=5.0, crab_max=1.5, drift_max=0.01, current_gain=0.0)
     t = 0.0
     for k in range(400):
         out = g.update(*on_path(h, 1.0 + 0.01 * k, 0.09), t)
@@ -284,7 +284,7 @@ def test_projection_bounds_every_estimate():
 
 def test_depth_integral_removes_the_slope_offset():
     """Held at the helix depth ahead (as Algorithm 2's z_d asks), c_z integrates it back."""
-    h, g = make(LEFT_HANDED, depth_gain=0.05, depth_correction_max=0.05, current_filter=0.0)
+    h, g = make(LEFT_HANDED, depth_gain=0.05, depth_correction_max=0.05, current_gain=0.0)
     t = 0.0
     out = g.update(*on_path(h, 1.0), t)
     dz = 0.01
