@@ -168,6 +168,10 @@ class IntegralParams:
     sway_time_constant: float = param(4.0, 'time constant tau_s of the sway lag behind the '
                                       'yaw rate (the vehicle\'s m22/d22, eq. 1)', 's',
                                       min=0.0, min_exclusive=True)
+    turn_time_constant: float = param(8.0, 'time constant tau_p of the path\'s yaw rate in '
+                                      'the sway model from the engagement on (the heading '
+                                      'loop\'s lag and the sway lag in series)', 's',
+                                      min=0.0, min_exclusive=True)
     sway_coefficient_max: float = param(0.5, 'bound on the sway coefficient, 0 <= K <= this '
                                         '(projection)', 'm', min=0.0)
     under_way: float = param(0.5, 'the drift is measured while the filtered ground speed '
@@ -291,6 +295,7 @@ class IntegralLosGuidance:
         self.sway_coefficient = 0.0      # K, sway v = -K r_s [m]
         self._psi = None                 # heading of the last pose [rad]
         self._rs = 0.0                   # r_s, the yaw rate through the sway lag [rad/s]
+        self._rp = 0.0                   # r_p, the path's yaw rate through it [rad/s]
         self._raw = None                 # (x, y, integrals of the regressors) [m, s, m]
         self._pf = None                  # their filter states w^2/(s+w)^2 ...
         self._vf = None                  # ... and its derivative
@@ -355,17 +360,22 @@ class IntegralLosGuidance:
             return u_d
         return max(self.surge_measured, self.integral.under_way * u_d)
 
-    def _sway(self, u_g: float) -> float:
-        """b_m = -K r_p [m/s]: the measured sway on the helix, r_p = s u_g / R^H [rad/s]."""
-        return -self.sway_coefficient * self.helix.sign * u_g / self.helix.radius
+    def _sway(self) -> float:
+        """b_m = -K r_p [m/s]: the sway the model predicts for the path's yaw rate."""
+        return -self.sway_coefficient * self._rp
+
+    def _follow_turn(self, u_d: float, dt: float) -> None:
+        """r_p: the path's yaw rate s u_g / R^H [rad/s] from the engagement on, through the
+        sway lag tau_s (the sway builds up behind the turn the vehicle starts there)."""
+        r_path = self.helix.sign * self._ground_speed(u_d) / self.helix.radius
+        self._rp += min(dt / self.integral.turn_time_constant, 1.0) * (r_path - self._rp)
 
     def _crab(self, chi_d: float, u_d: float, theta: list) -> tuple:
         """Return (crab [rad], at crab_max, b + c_n [m/s]) for the drift (theta + c_m)."""
         ip = self.integral
         if not self.engaged:
             return 0.0, False, 0.0
-        u_g = self._ground_speed(u_d)
-        b = theta[0] + (self._sway(u_g) if u_d > 0.0 else 0.0)
+        b = theta[0] + self._sway()
         cx = theta[1] + self.current_measured[0]
         cy = theta[2] + self.current_measured[1]
         sin_c, cos_c = math.sin(chi_d), math.cos(chi_d)
@@ -396,6 +406,8 @@ class IntegralLosGuidance:
         active = following and self.engaged and off <= self.params.lookahead
         chi_d = out.psi_d
         self._measure_drift(x, y, psi, u_d, dt, not out.reached and u_d > 0.0)
+        if self.engaged and u_d > 0.0 and not out.reached:
+            self._follow_turn(u_d, dt)
         crab, crab_saturated, v_perp = self._crab(chi_d, u_d, self.theta)
         psi_d = wrap_to_2pi(chi_d - crab)
         depth_saturated = abs(self.depth_correction) >= ip.depth_correction_max
@@ -405,8 +417,7 @@ class IntegralLosGuidance:
             self._integrate_depth(z, out.alpha_total, dt)
         drift_saturated = any(abs(v) >= ip.drift_max for v in self.theta)
         comp = Compensation(
-            drift_lateral=self.theta[0] + (self._sway(self._ground_speed(u_d))
-                                          if self.engaged and u_d > 0.0 else 0.0),
+            drift_lateral=self.theta[0] + self._sway(),
             current=(self.theta[1] + self.current_measured[0],
                      self.theta[2] + self.current_measured[1]), crab=crab,
             current_measured=tuple(self.current_measured),
