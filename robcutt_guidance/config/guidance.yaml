@@ -23,6 +23,6 @@
       surge_gain: 0.2         # lambda_u, gain of the measured ground speed along the heading [1/s]
       sway_gain: 40.0         # lambda_K, gain of the measured sway coefficient K [s]
       sway_time_constant: 4.0 # tau_s, lag of the sway behind the yaw rate (m22/d22 of eq. 1) [s]
-      turn_time_constant: 8.0 # tau_p, lag of the path's yaw rate in the sway model from the engagement [s]
+      turn_time_constant: 7.0 # tau_p, lag of the path's yaw rate in the sway model from the engagement [s]
       sway_coefficient_max: 0.5   # bound on K, 0 <= K <= this [m]
       under_way: 0.5          # the drift is measured while the ground speed exceeds this x u_d [1]

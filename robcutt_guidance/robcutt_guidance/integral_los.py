@@ -36,9 +36,8 @@ angle and psi its measured heading:
     phi(chi) = (1, -sin chi, cos chi)       the regressor: theta . phi(chi) is the drift
                                             across the direction chi, + to the right
     d/dt theta_hat = k * phi(chi_p) * Delta * y_e / sqrt(Delta^2 + y_e^2),  Delta = gamma
-    v_g   = ground velocity, positions through w^2 s / (s + w)^2, w = 1/tau_v
-    d/dt c_m = (v_g - u_d (cos psi, sin psi) - c_m) / tau_c     the measured drift [m/s]
-    (b, c) = theta_hat + (0, c_m)           the drift the correction uses [m/s]
+    (b_m, c_m)                              the measured drift (below) [m/s]
+    (b, c) = theta_hat + (b_m, c_m)         the drift the correction uses [m/s]
     c_n = c . (-sin chi_d, cos chi_d)       the current across the course [m/s]
     c_h = sat(c . (cos chi_d, sin chi_d), a_h * u_d)   along it, a_h = along_current_max
     x:  u_d tan x = b + c_n cos x + c_h sin x          the crab angle [rad]
@@ -60,18 +59,46 @@ Newton's method (``CRAB_NEWTON_STEPS`` steps, from that small-angle value). c_h 
 bounded at ``along_current_max`` * u_d: near c_h = u_d the crab needed grows without
 bound and an error in the estimate of c_h would swing the heading across the course.
 
-c_m is a direct, faster measurement of the drift from the differentiated positions (our
-addition, not in the cited laws): the ground velocity less the commanded surge along
-the measured heading, low-passed over tau_c. Because the surge loop holds the ground
-speed along the heading at u_d, c_m sees the drift across the heading only, averaged
-over the heading's rotation, so on a turning path it holds about half of a constant
-current; the adaptive theta_hat, driven by the cross-track error itself, supplies the
-rest and the sideslip b. tau_c must stay long against the sway time constant m22/d22
-(eq. 1) and the period of the heading loop's oscillation: a change of the heading
-(a change of the crab among them) leads the ground velocity by about m22/d22, and over a
-short window c_m holds that transient sway of the vehicle, not the drift. The
-estimates are integrated with the pose stamps (explicit Euler, an interval longer than
-``max_step`` counts as ``max_step``).
+The measured drift (our addition, not in the cited laws). The ground velocity of the
+vehicle is v_g = u t(psi) + v n(psi), u and v its body-frame ground velocities, and the
+current enters the sway as v = v_r + c . n(psi) (the relative velocity nu_r = nu - nu_c
+of Fossen 2021, Ch. 8). The sway through the water v_r follows the sway row of eq. (1)
+at a steady surge u_r: m22 v_r' + d22 v_r = -(m11 u_r + d24) r (the coupling m24
+neglected), that is v_r = -K r_s with r_s the yaw rate through the lag 1/(1 + tau_s s),
+tau_s = m22/d22 and K = (m11 u_r + d24)/d22 [m]. With the surge's ground speed u = u_m
+(the surge loop holds it near constant) the model is linear in theta_m = (u_m, K, c):
+
+    v_g = u_m t(psi) - K r_s n(psi) + n(psi) n(psi)^T c  =  Phi(psi, r_s) theta_m
+    r_s' = (r - r_s) / tau_s,  r = d(psi)/dt from the pose's heading
+
+Both sides go through the same filter F = w^2/(s + w)^2, w = 1/tau_v: F[v_g] is the
+derivative of the filtered positions (no differentiated noise), and each regressor is
+integrated and filtered the same way, so a heading that swings within the filter's
+window does not leak the surge into the drift. theta_m is estimated by the gradient
+method with projection (P. A. Ioannou, J. Sun, Robust Adaptive Control, Prentice Hall
+1996, Ch. 4, the gradient method and its projection):
+
+    d/dt theta_m = Lambda F[Phi]^T (F[v_g] - F[Phi] theta_m),
+    Lambda = diag(lambda_u [1/s], lambda_K [s], lambda_c [1/s], lambda_c [1/s])
+
+projected onto 0 <= u_m <= 2 u_d, 0 <= K <= sway_coefficient_max, |c_x|, |c_y| <=
+drift_max. For a constant theta_m, V = e^T Lambda^-1 e / 2 (e the estimate's error)
+has dV/dt = -|F[Phi] e|^2 <= 0 (the gradient method's Lyapunov function): the estimate never
+diverges and converges where F[Phi] is persistently exciting. The heading loop's
+oscillation excites K; the turn of the helix sweeps n(psi) for c; on a straight
+approach only the current across the heading is observable and the gradient leaves
+the other component where it is. It is a measurement, not an integral of the path
+error, so it runs from the first pose on, while the vehicle is under way (|F[v_g]| >=
+under_way * u_d); it enters the correction only once the vehicle is engaged (below),
+so by then it holds the current seen on the approach. c_m = (c_x, c_y) of theta_m.
+The sway in the crab relation is the model's sway on the path:
+
+    b_m = -K r_p,   r_p' = (s u_g / R^H - r_p) / tau_p  from the engagement on (0 before)
+    u_g = max(u_m, under_way * u_d)   (u_d before the first measurement)
+
+s u_g / R^H is the path's yaw rate at the measured ground speed. The vehicle starts
+that turn at the join; its yaw rate lags the path's (the heading loop) and its sway
+lags its yaw rate (tau_s), so tau_p stands for both lags in series.
 
 Engagement and anti-windup. (1) The estimates (theta_hat, c_m and the depth integral
 below) start only once the vehicle has come within ``engage_band`` of the projection
@@ -82,15 +109,15 @@ is small). Without it the estimates would integrate the approach, where y_e is n
 drift but the distance still to go: with the ``tangent`` approach Algorithm 2 never
 falls back to eqs. 8-9 off the axis, so rule (4) alone would let a vehicle starting a
 metre off the circle feed Delta*y_e/sqrt(Delta^2+y_e^2) ~ gamma into theta_hat, at the
-full rate k*gamma, for the whole approach. (2) Each component of theta_hat and of
-c_m is kept in [-drift_max, drift_max] (projection). (3) While the crab angle is at
+full rate k*gamma, for the whole approach. (2) Each component of theta_hat is kept in [-drift_max, drift_max] (projection). (3) While the crab angle is at
 crab_max, a step of theta_hat that would increase |b + c_n| is not taken (conditional
 integration). (4) Nothing is integrated while Algorithm 2 uses its fallback (eqs.
 8-9), on the axis, before the helix' start or past its end, or once the target is
-reached. ``reset`` (a new path) zeroes every estimate and the engagement.
+reached. ``reset`` (a new path) zeroes every estimate (the measured drift among them) and the
+engagement.
 
-Stability and the gain (for theta_hat; c_m is a stable first-order filter of measured
-velocities and enters as a bounded input). Linearised about the path (y_e << Delta,
+Stability and the gain (for theta_hat; the measured drift is bounded by its projection
+and enters as a bounded input). Linearised about the path (y_e << Delta,
 the foresight point about Delta = gamma ahead), Algorithm 2 gives d/dt y_e =
 -(u_d / Delta) y_e + theta_tilde . phi(chi_p), theta_tilde = theta - theta_hat. With
 V = y_e^2/2 + |theta_tilde|^2 / (2k) the law above gives dV/dt = -(u_d/Delta) y_e^2 <= 0
@@ -168,7 +195,7 @@ class IntegralParams:
     sway_time_constant: float = param(4.0, 'time constant tau_s of the sway lag behind the '
                                       'yaw rate (the vehicle\'s m22/d22, eq. 1)', 's',
                                       min=0.0, min_exclusive=True)
-    turn_time_constant: float = param(8.0, 'time constant tau_p of the path\'s yaw rate in '
+    turn_time_constant: float = param(7.0, 'time constant tau_p of the path\'s yaw rate in '
                                       'the sway model from the engagement on (the heading '
                                       'loop\'s lag and the sway lag in series)', 's',
                                       min=0.0, min_exclusive=True)
@@ -390,7 +417,7 @@ class IntegralLosGuidance:
                psi: float | None = None) -> IntegralOutput:
         """One step for the position (x, y, z) [m] and heading psi [rad] measured at t [s].
 
-        Without ``psi`` the measured drift c_m stays 0 (the adaptive estimate alone).
+        Without ``psi`` the measured drift stays 0 (the adaptive estimate alone).
         """
         out = self.los.update(x, y, z)
         dt = self._step(t)

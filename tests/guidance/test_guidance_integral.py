@@ -176,9 +176,11 @@ def test_estimates_start_only_once_the_vehicle_comes_within_engage_band(hand):
         t += 0.05
         assert not out.fallback and not out.compensation.active
         assert not out.compensation.engaged
-    assert g.theta == [0.0, 0.0, 0.0] and g.current_measured == [0.0, 0.0]
-    assert g.depth_correction == 0.0 and out.compensation.crab == 0.0
-    assert out.psi_d == out.chi_d
+    assert g.theta == [0.0, 0.0, 0.0] and g.depth_correction == 0.0
+    assert out.compensation.crab == 0.0 and out.psi_d == out.chi_d
+    # The drift measurement runs on the approach (the motion across the heading reads as a
+    # current across it) but enters the heading only once engaged.
+    assert math.hypot(*g.current_measured) > 0.01
     out = g.update(*on_path(h, s, 0.09), t, tangent_heading(h, s))
     t += 0.05
     assert out.compensation.engaged and out.compensation.active
@@ -239,6 +241,7 @@ def test_reset_on_a_new_path(hand):
     g.reset()
     assert g.theta == [0.0, 0.0, 0.0] and g.depth_correction == 0.0
     assert g.current_measured == [0.0, 0.0] and not g.engaged
+    assert g.sway_coefficient == 0.0 and g.surge_measured == 0.0
     _, fresh = make(hand, turns=1)
     for k in range(50):
         p = on_path(h, 0.5 + 0.01 * k, 0.03)
@@ -270,6 +273,46 @@ def test_anti_windup_while_the_heading_correction_is_saturated():
     out = g.update(*on_path(h, s, -0.08), t)
     b, cx, cy = g.theta
     assert abs(b - cx * math.sin(out.chi_d) + cy * math.cos(out.chi_d)) < before
+
+
+def test_drift_measurement_recovers_surge_sway_and_current():
+    """Poses of the measurement's own model, v_g = u t(psi) - K r_s n(psi) + (c . n) n with
+    r_s the yaw rate through tau_s, on a turning path with a heading oscillation: the
+    gradient estimator converges to (u, K, c)."""
+    u, k_sway, c = 0.06, 0.21, (0.012, -0.016)
+    p = IntegralParams()
+    h = generate_helix(START, TARGET, AXIS, R, 5, LEFT_HANDED).helix
+    g = IntegralLosGuidance(h, LosParams(lookahead=0.3), p)
+    x, y, dt, r_s = 1.0, 1.0, 0.05, 0.0
+    for k in range(int(400.0 / dt)):
+        t = k * dt
+        r = 0.05 + 0.2 * math.cos(2.0 * math.pi * t / 8.0)      # turn + limit cycle
+        psi = 0.05 * t + 0.2 * 8.0 / (2.0 * math.pi) * math.sin(2.0 * math.pi * t / 8.0)
+        g._measure_drift(x, y, psi, 0.08, dt if k else 0.0, True)
+        r_s += dt / p.sway_time_constant * (r - r_s)
+        n = (-math.sin(psi), math.cos(psi))
+        v = -k_sway * r_s + c[0] * n[0] + c[1] * n[1]
+        x += (u * math.cos(psi) + v * n[0]) * dt
+        y += (u * math.sin(psi) + v * n[1]) * dt
+    assert g.surge_measured == pytest.approx(u, abs=0.002)
+    assert g.sway_coefficient == pytest.approx(k_sway, abs=0.03)
+    np.testing.assert_allclose(g.current_measured, c, atol=0.002)
+
+
+def test_sway_feedforward_follows_the_path_turn_from_the_engagement():
+    """b_m = -K r_p: zero before the engagement, then r_p rises to s u_g / R^H through
+    tau_p (63% after tau_p)."""
+    h, g = make(LEFT_HANDED, turns=2)
+    g.sway_coefficient, g.surge_measured = 0.2, 0.06
+    assert g._sway() == 0.0
+    dt, tau = 0.05, g.integral.turn_time_constant
+    for _ in range(int(round(tau / dt))):
+        g._follow_turn(0.08, dt)
+    steady = -0.2 * h.sign * 0.06 / h.radius
+    assert g._sway() == pytest.approx(steady * (1.0 - math.exp(-1.0)), rel=0.01)
+    for _ in range(int(round(10.0 * tau / dt))):
+        g._follow_turn(0.08, dt)
+    assert g._sway() == pytest.approx(steady, rel=1e-3)
 
 
 def test_projection_bounds_every_estimate():
@@ -377,10 +420,9 @@ def both_modes(scenario, seed, extra):
 
 
 # Max error after landing [m] the integral mode stays within on the package defaults
-# (Table I), seeds 1-3: the targets where they are met (0.06 m at 0.02 m/s on N = 2,
-# 0.10 m at 0.04 m/s on N = 1), else what is met (README "Guidance modes").
-BOUND_002 = {'paper_n1': 0.10, 'paper_n2': 0.06}
-BOUND_004 = {'paper_n1': 0.10, 'paper_n2': 0.12}
+# (Table I), seeds 1-3: the targets (README "Guidance modes").
+BOUND_002 = {'paper_n1': 0.06, 'paper_n2': 0.06}
+BOUND_004 = {'paper_n1': 0.10, 'paper_n2': 0.10}
 SEEDS = pytest.mark.parametrize('seed', [1, 2, 3])
 SCENARIOS = pytest.mark.parametrize('scenario', ['paper_n1', 'paper_n2'])
 
