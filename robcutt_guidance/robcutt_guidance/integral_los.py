@@ -109,12 +109,12 @@ is small). Without it the estimates would integrate the approach, where y_e is n
 drift but the distance still to go: with the ``tangent`` approach Algorithm 2 never
 falls back to eqs. 8-9 off the axis, so rule (4) alone would let a vehicle starting a
 metre off the circle feed Delta*y_e/sqrt(Delta^2+y_e^2) ~ gamma into theta_hat, at the
-full rate k*gamma, for the whole approach. (2) Each component of theta_hat is kept in [-drift_max, drift_max] (projection). (3) While the crab angle is at
-crab_max, a step of theta_hat that would increase |b + c_n| is not taken (conditional
-integration). (4) Nothing is integrated while Algorithm 2 uses its fallback (eqs.
-8-9), on the axis, before the helix' start or past its end, or once the target is
-reached. ``reset`` (a new path) zeroes every estimate (the measured drift among them) and the
-engagement.
+full rate k*gamma, for the whole approach. (2) Each component of theta_hat is kept in
+[-drift_max, drift_max] (projection). (3) While the crab angle is at crab_max, a step
+of theta_hat that would increase |b + c_n| is not taken (conditional integration).
+(4) Nothing is integrated while Algorithm 2 uses its fallback (eqs. 8-9), on the axis,
+before the helix' start or past its end, or once the target is reached. ``reset`` (a
+new path) zeroes every estimate (the measured drift among them) and the engagement.
 
 Stability and the gain (for theta_hat; the measured drift is bounded by its projection
 and enters as a bounded input). Linearised about the path (y_e << Delta,
@@ -193,11 +193,11 @@ class IntegralParams:
     sway_gain: float = param(40.0, 'gain lambda_K of the measured sway coefficient K',
                              's', min=0.0)
     sway_time_constant: float = param(4.0, 'time constant tau_s of the sway lag behind the '
-                                      'yaw rate (the vehicle\'s m22/d22, eq. 1)', 's',
+                                      "yaw rate (the vehicle's m22/d22, eq. 1)", 's',
                                       min=0.0, min_exclusive=True)
-    turn_time_constant: float = param(7.0, 'time constant tau_p of the path\'s yaw rate in '
+    turn_time_constant: float = param(7.0, "time constant tau_p of the path's yaw rate in "
                                       'the sway model from the engagement on (the heading '
-                                      'loop\'s lag and the sway lag in series)', 's',
+                                      "loop's lag and the sway lag in series)", 's',
                                       min=0.0, min_exclusive=True)
     sway_coefficient_max: float = param(0.5, 'bound on the sway coefficient, 0 <= K <= this '
                                         '(projection)', 'm', min=0.0)
@@ -392,8 +392,11 @@ class IntegralLosGuidance:
         return -self.sway_coefficient * self._rp
 
     def _follow_turn(self, u_d: float, dt: float) -> None:
-        """r_p: the path's yaw rate s u_g / R^H [rad/s] from the engagement on, through the
-        sway lag tau_s (the sway builds up behind the turn the vehicle starts there)."""
+        """Advance r_p, the path's yaw rate s u_g / R^H [rad/s] through the lag tau_p.
+
+        Called from the engagement on: the vehicle starts the turn there, and its sway
+        builds up behind its yaw rate, which lags the path's.
+        """
         r_path = self.helix.sign * self._ground_speed(u_d) / self.helix.radius
         self._rp += min(dt / self.integral.turn_time_constant, 1.0) * (r_path - self._rp)
 
