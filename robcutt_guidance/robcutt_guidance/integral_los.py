@@ -322,7 +322,7 @@ class IntegralLosGuidance:
         self.sway_coefficient = 0.0      # K, sway v = -K r_s [m]
         self._psi = None                 # heading of the last pose [rad]
         self._rs = 0.0                   # r_s, the yaw rate through the sway lag [rad/s]
-        self._rp = 0.0                   # r_p, the path's yaw rate through it [rad/s]
+        self._rp = 0.0                   # r_p, the path's yaw rate through tau_p [rad/s]
         self._raw = None                 # (x, y, integrals of the regressors) [m, s, m]
         self._pf = None                  # their filter states w^2/(s+w)^2 ...
         self._vf = None                  # ... and its derivative
