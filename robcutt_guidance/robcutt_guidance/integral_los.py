@@ -36,9 +36,8 @@ angle and psi its measured heading:
     phi(chi) = (1, -sin chi, cos chi)       the regressor: theta . phi(chi) is the drift
                                             across the direction chi, + to the right
     d/dt theta_hat = k * phi(chi_p) * Delta * y_e / sqrt(Delta^2 + y_e^2),  Delta = gamma
-    v_g   = ground velocity, positions through w^2 s / (s + w)^2, w = 1/tau_v
-    d/dt c_m = (v_g - u_d (cos psi, sin psi) - c_m) / tau_c     the measured drift [m/s]
-    (b, c) = theta_hat + (0, c_m)           the drift the correction uses [m/s]
+    (b_m, c_m)                              the measured drift (below) [m/s]
+    (b, c) = theta_hat + (b_m, c_m)         the drift the correction uses [m/s]
     c_n = c . (-sin chi_d, cos chi_d)       the current across the course [m/s]
     c_h = sat(c . (cos chi_d, sin chi_d), a_h * u_d)   along it, a_h = along_current_max
     x:  u_d tan x = b + c_n cos x + c_h sin x          the crab angle [rad]
@@ -60,18 +59,46 @@ Newton's method (``CRAB_NEWTON_STEPS`` steps, from that small-angle value). c_h 
 bounded at ``along_current_max`` * u_d: near c_h = u_d the crab needed grows without
 bound and an error in the estimate of c_h would swing the heading across the course.
 
-c_m is a direct, faster measurement of the drift from the differentiated positions (our
-addition, not in the cited laws): the ground velocity less the commanded surge along
-the measured heading, low-passed over tau_c. Because the surge loop holds the ground
-speed along the heading at u_d, c_m sees the drift across the heading only, averaged
-over the heading's rotation, so on a turning path it holds about half of a constant
-current; the adaptive theta_hat, driven by the cross-track error itself, supplies the
-rest and the sideslip b. tau_c must stay long against the sway time constant m22/d22
-(eq. 1) and the period of the heading loop's oscillation: a change of the heading
-(a change of the crab among them) leads the ground velocity by about m22/d22, and over a
-short window c_m holds that transient sway of the vehicle, not the drift. The
-estimates are integrated with the pose stamps (explicit Euler, an interval longer than
-``max_step`` counts as ``max_step``).
+The measured drift (our addition, not in the cited laws). The ground velocity of the
+vehicle is v_g = u t(psi) + v n(psi), u and v its body-frame ground velocities, and the
+current enters the sway as v = v_r + c . n(psi) (the relative velocity nu_r = nu - nu_c
+of Fossen 2021, Ch. 8). The sway through the water v_r follows the sway row of eq. (1)
+at a steady surge u_r: m22 v_r' + d22 v_r = -(m11 u_r + d24) r (the coupling m24
+neglected), that is v_r = -K r_s with r_s the yaw rate through the lag 1/(1 + tau_s s),
+tau_s = m22/d22 and K = (m11 u_r + d24)/d22 [m]. With the surge's ground speed u = u_m
+(the surge loop holds it near constant) the model is linear in theta_m = (u_m, K, c):
+
+    v_g = u_m t(psi) - K r_s n(psi) + n(psi) n(psi)^T c  =  Phi(psi, r_s) theta_m
+    r_s' = (r - r_s) / tau_s,  r = d(psi)/dt from the pose's heading
+
+Both sides go through the same filter F = w^2/(s + w)^2, w = 1/tau_v: F[v_g] is the
+derivative of the filtered positions (no differentiated noise), and each regressor is
+integrated and filtered the same way, so a heading that swings within the filter's
+window does not leak the surge into the drift. theta_m is estimated by the gradient
+method with projection (P. A. Ioannou, J. Sun, Robust Adaptive Control, Prentice Hall
+1996, Ch. 4, the gradient method and its projection):
+
+    d/dt theta_m = Lambda F[Phi]^T (F[v_g] - F[Phi] theta_m),
+    Lambda = diag(lambda_u [1/s], lambda_K [s], lambda_c [1/s], lambda_c [1/s])
+
+projected onto 0 <= u_m <= 2 u_d, 0 <= K <= sway_coefficient_max, |c_x|, |c_y| <=
+drift_max. For a constant theta_m, V = e^T Lambda^-1 e / 2 (e the estimate's error)
+has dV/dt = -|F[Phi] e|^2 <= 0 (the gradient method's Lyapunov function): the estimate never
+diverges and converges where F[Phi] is persistently exciting. The heading loop's
+oscillation excites K; the turn of the helix sweeps n(psi) for c; on a straight
+approach only the current across the heading is observable and the gradient leaves
+the other component where it is. It is a measurement, not an integral of the path
+error, so it runs from the first pose on, while the vehicle is under way (|F[v_g]| >=
+under_way * u_d); it enters the correction only once the vehicle is engaged (below),
+so by then it holds the current seen on the approach. c_m = (c_x, c_y) of theta_m.
+The sway in the crab relation is the model's sway on the path:
+
+    b_m = -K r_p,   r_p' = (s u_g / R^H - r_p) / tau_p  from the engagement on (0 before)
+    u_g = max(u_m, under_way * u_d)   (u_d before the first measurement)
+
+s u_g / R^H is the path's yaw rate at the measured ground speed. The vehicle starts
+that turn at the join; its yaw rate lags the path's (the heading loop) and its sway
+lags its yaw rate (tau_s), so tau_p stands for both lags in series.
 
 Engagement and anti-windup. (1) The estimates (theta_hat, c_m and the depth integral
 below) start only once the vehicle has come within ``engage_band`` of the projection
@@ -82,15 +109,15 @@ is small). Without it the estimates would integrate the approach, where y_e is n
 drift but the distance still to go: with the ``tangent`` approach Algorithm 2 never
 falls back to eqs. 8-9 off the axis, so rule (4) alone would let a vehicle starting a
 metre off the circle feed Delta*y_e/sqrt(Delta^2+y_e^2) ~ gamma into theta_hat, at the
-full rate k*gamma, for the whole approach. (2) Each component of theta_hat and of
-c_m is kept in [-drift_max, drift_max] (projection). (3) While the crab angle is at
-crab_max, a step of theta_hat that would increase |b + c_n| is not taken (conditional
-integration). (4) Nothing is integrated while Algorithm 2 uses its fallback (eqs.
-8-9), on the axis, before the helix' start or past its end, or once the target is
-reached. ``reset`` (a new path) zeroes every estimate and the engagement.
+full rate k*gamma, for the whole approach. (2) Each component of theta_hat is kept in
+[-drift_max, drift_max] (projection). (3) While the crab angle is at crab_max, a step
+of theta_hat that would increase |b + c_n| is not taken (conditional integration).
+(4) Nothing is integrated while Algorithm 2 uses its fallback (eqs. 8-9), on the axis,
+before the helix' start or past its end, or once the target is reached. ``reset`` (a
+new path) zeroes every estimate (the measured drift among them) and the engagement.
 
-Stability and the gain (for theta_hat; c_m is a stable first-order filter of measured
-velocities and enters as a bounded input). Linearised about the path (y_e << Delta,
+Stability and the gain (for theta_hat; the measured drift is bounded by its projection
+and enters as a bounded input). Linearised about the path (y_e << Delta,
 the foresight point about Delta = gamma ahead), Algorithm 2 gives d/dt y_e =
 -(u_d / Delta) y_e + theta_tilde . phi(chi_p), theta_tilde = theta - theta_hat. With
 V = y_e^2/2 + |theta_tilde|^2 / (2k) the law above gives dV/dt = -(u_d/Delta) y_e^2 <= 0
@@ -122,6 +149,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from robcutt_common.angles import wrap_to_pi
 from robcutt_common.spec import param, validate
 from robcutt_guidance.angles import wrap_to_2pi
 from robcutt_guidance.helix import AXIS_TOLERANCE, Helix
@@ -155,10 +183,26 @@ class IntegralParams:
                                         min=0.0)
     max_step: float = param(0.25, 'longest pose interval integrated at once', 's',
                             min=0.0, min_exclusive=True)
-    velocity_filter: float = param(1.0, 'time constant tau_v of the ground-velocity filter',
+    velocity_filter: float = param(1.0, 'time constant tau_v of the filter w^2/(s+w)^2, '
+                                   'w = 1/tau_v, of the ground velocity and its regressors',
                                    's', min=0.0, min_exclusive=True)
-    current_filter: float = param(20.0, 'time constant tau_c of the measured current c_m; '
-                                  '0 disables it (the adaptive estimate alone)', 's', min=0.0)
+    current_gain: float = param(0.1, 'gain lambda_c of the measured current (c_x, c_y); '
+                                '0 disables the whole drift measurement', '1/s', min=0.0)
+    surge_gain: float = param(0.2, 'gain lambda_u of the measured ground speed along the '
+                              'heading', '1/s', min=0.0)
+    sway_gain: float = param(40.0, 'gain lambda_K of the measured sway coefficient K',
+                             's', min=0.0)
+    sway_time_constant: float = param(4.0, 'time constant tau_s of the sway lag behind the '
+                                      "yaw rate (the vehicle's m22/d22, eq. 1)", 's',
+                                      min=0.0, min_exclusive=True)
+    turn_time_constant: float = param(7.0, "time constant tau_p of the path's yaw rate in "
+                                      'the sway model from the engagement on (the heading '
+                                      "loop's lag and the sway lag in series)", 's',
+                                      min=0.0, min_exclusive=True)
+    sway_coefficient_max: float = param(0.5, 'bound on the sway coefficient, 0 <= K <= this '
+                                        '(projection)', 'm', min=0.0)
+    under_way: float = param(0.5, 'the drift is measured while the filtered ground speed '
+                             'exceeds this fraction of u_d', '1', min=0.0)
 
     def __post_init__(self):
         validate(self)
@@ -186,6 +230,8 @@ class Compensation:
     current: tuple = (0.0, 0.0)    # c_hat + c_m: the earth-frame drift the crab uses [m/s]
     crab: float = 0.0              # heading correction, psi_d = chi_d - crab [rad]
     current_measured: tuple = (0.0, 0.0)  # c_m, its measured part [m/s]
+    sway_coefficient: float = 0.0  # K, the measured sway v = -K r_s [m]
+    surge_measured: float = 0.0    # u_m, the measured ground speed along the heading [m/s]
     depth_correction: float = 0.0  # c_z, z_d = z_d(line 9) + c_z [m]
     heading_saturated: bool = False  # crab at crab_max, or an estimate at drift_max
     depth_saturated: bool = False    # |c_z| at depth_correction_max
@@ -270,45 +316,96 @@ class IntegralLosGuidance:
         self.theta = [0.0, 0.0, 0.0]     # (b, c_x, c_y) [m/s]
         self.depth_correction = 0.0      # c_z [m]
         self._t = None                   # stamp of the last pose [s]
-        self._pf = None                  # filtered position (x, y) [m]
-        self._vf = [0.0, 0.0]            # filtered ground velocity (x, y) [m/s]
+        self._gap = False                # the last interval was longer than max_step
         self.current_measured = [0.0, 0.0]   # c_m (x, y) [m/s]
+        self.surge_measured = 0.0        # u_m, ground speed along the heading [m/s]
+        self.sway_coefficient = 0.0      # K, sway v = -K r_s [m]
+        self._psi = None                 # heading of the last pose [rad]
+        self._rs = 0.0                   # r_s, the yaw rate through the sway lag [rad/s]
+        self._rp = 0.0                   # r_p, the path's yaw rate through tau_p [rad/s]
+        self._raw = None                 # (x, y, integrals of the regressors) [m, s, m]
+        self._pf = None                  # their filter states w^2/(s+w)^2 ...
+        self._vf = None                  # ... and its derivative
         self.engaged = False             # came within engage_band of the circle (latched)
 
     def _step(self, t: float | None) -> float:
+        self._gap = False
         if t is None or self._t is None:
             dt = 0.0
         else:
-            dt = min(max(t - self._t, 0.0), self.integral.max_step)
+            dt = max(t - self._t, 0.0)
+            self._gap = dt > self.integral.max_step
+            dt = min(dt, self.integral.max_step)
         if t is not None:
             self._t = t
         return dt
 
-    def _measure_current(self, x: float, y: float, psi: float | None, u_d: float,
-                         dt: float, active: bool) -> None:
+    def _measure_drift(self, x: float, y: float, psi: float | None, u_d: float,
+                       dt: float, running: bool) -> None:
+        """One step of the drift measurement (module docstring, "The measured drift")."""
         ip = self.integral
-        if ip.current_filter <= 0.0 or psi is None:
+        if ip.current_gain <= 0.0 or psi is None:
             return
-        if self._pf is None:
-            self._pf, self._vf = [x, y], [0.0, 0.0]
+        if self._psi is None or self._gap or dt <= 0.0:
+            if self._psi is None or self._gap:      # (re)start every filter together
+                self._psi, self._rs = psi, 0.0
+                self._raw = [x, y] + [0.0] * 7
+                self._pf, self._vf = list(self._raw), [0.0] * 9
             return
+        dpsi = wrap_to_pi(psi - self._psi)
+        self._psi = psi
+        self._rs += min(dt / ip.sway_time_constant, 1.0) * (dpsi / dt - self._rs)
+        c, s = math.cos(psi), math.sin(psi)
+        nx, ny = -s, c                                       # n(psi), to starboard
+        raw = self._raw
+        raw[0], raw[1] = x, y
+        for i, q in enumerate((c, s, self._rs * nx, self._rs * ny,
+                               nx * nx, nx * ny, ny * ny), start=2):
+            raw[i] += q * dt                                 # integral of the regressor
         w = 1.0 / ip.velocity_filter
-        for i, p in enumerate((x, y)):          # semi-implicit Euler of the filter
-            self._vf[i] += dt * (w * w * (p - self._pf[i]) - 2.0 * w * self._vf[i])
-            self._pf[i] += dt * self._vf[i]
-        if not active:
+        pf, vf = self._pf, self._vf
+        for i in range(9):                                   # semi-implicit Euler
+            vf[i] += dt * (w * w * (raw[i] - pf[i]) - 2.0 * w * vf[i])
+            pf[i] += dt * vf[i]
+        speed = math.hypot(vf[0], vf[1])
+        if not running or speed < ip.under_way * u_d:
             return
-        k = min(dt / ip.current_filter, 1.0)
-        for i, heading in enumerate((math.cos(psi), math.sin(psi))):
-            drift = self._vf[i] - u_d * heading
-            self.current_measured[i] = _clamp(
-                self.current_measured[i] + k * (drift - self.current_measured[i]),
-                ip.drift_max)
+        cols = ((vf[2], vf[3]), (-vf[4], -vf[5]), (vf[6], vf[7]), (vf[7], vf[8]))
+        est = [self.surge_measured, self.sway_coefficient, *self.current_measured]
+        ex = vf[0] - sum(e * col[0] for e, col in zip(est, cols))
+        ey = vf[1] - sum(e * col[1] for e, col in zip(est, cols))
+        gains = (ip.surge_gain, ip.sway_gain, ip.current_gain, ip.current_gain)
+        new = [e + g * (col[0] * ex + col[1] * ey) * dt
+               for e, g, col in zip(est, gains, cols)]
+        self.surge_measured = min(max(new[0], 0.0), 2.0 * u_d)
+        self.sway_coefficient = min(max(new[1], 0.0), ip.sway_coefficient_max)
+        self.current_measured = [_clamp(v, ip.drift_max) for v in new[2:]]
+
+    def _ground_speed(self, u_d: float) -> float:
+        """u_g [m/s]: the measured ground speed along the heading, u_d before a measurement."""
+        if self.surge_measured <= 0.0:
+            return u_d
+        return max(self.surge_measured, self.integral.under_way * u_d)
+
+    def _sway(self) -> float:
+        """b_m = -K r_p [m/s]: the sway the model predicts for the path's yaw rate."""
+        return -self.sway_coefficient * self._rp
+
+    def _follow_turn(self, u_d: float, dt: float) -> None:
+        """Advance r_p, the path's yaw rate s u_g / R^H [rad/s] through the lag tau_p.
+
+        Called from the engagement on: the vehicle starts the turn there, and its sway
+        builds up behind its yaw rate, which lags the path's.
+        """
+        r_path = self.helix.sign * self._ground_speed(u_d) / self.helix.radius
+        self._rp += min(dt / self.integral.turn_time_constant, 1.0) * (r_path - self._rp)
 
     def _crab(self, chi_d: float, u_d: float, theta: list) -> tuple:
         """Return (crab [rad], at crab_max, b + c_n [m/s]) for the drift (theta + c_m)."""
         ip = self.integral
-        b = theta[0]
+        if not self.engaged:
+            return 0.0, False, 0.0
+        b = theta[0] + self._sway()
         cx = theta[1] + self.current_measured[0]
         cy = theta[2] + self.current_measured[1]
         sin_c, cos_c = math.sin(chi_d), math.cos(chi_d)
@@ -323,7 +420,7 @@ class IntegralLosGuidance:
                psi: float | None = None) -> IntegralOutput:
         """One step for the position (x, y, z) [m] and heading psi [rad] measured at t [s].
 
-        Without ``psi`` the measured drift c_m stays 0 (the adaptive estimate alone).
+        Without ``psi`` the measured drift stays 0 (the adaptive estimate alone).
         """
         out = self.los.update(x, y, z)
         dt = self._step(t)
@@ -338,7 +435,9 @@ class IntegralLosGuidance:
             self.engaged = True
         active = following and self.engaged and off <= self.params.lookahead
         chi_d = out.psi_d
-        self._measure_current(x, y, psi, u_d, dt, active)
+        self._measure_drift(x, y, psi, u_d, dt, not out.reached and u_d > 0.0)
+        if self.engaged and u_d > 0.0 and not out.reached:
+            self._follow_turn(u_d, dt)
         crab, crab_saturated, v_perp = self._crab(chi_d, u_d, self.theta)
         psi_d = wrap_to_2pi(chi_d - crab)
         depth_saturated = abs(self.depth_correction) >= ip.depth_correction_max
@@ -348,10 +447,11 @@ class IntegralLosGuidance:
             self._integrate_depth(z, out.alpha_total, dt)
         drift_saturated = any(abs(v) >= ip.drift_max for v in self.theta)
         comp = Compensation(
-            drift_lateral=self.theta[0],
+            drift_lateral=self.theta[0] + self._sway(),
             current=(self.theta[1] + self.current_measured[0],
                      self.theta[2] + self.current_measured[1]), crab=crab,
             current_measured=tuple(self.current_measured),
+            sway_coefficient=self.sway_coefficient, surge_measured=self.surge_measured,
             depth_correction=self.depth_correction,
             heading_saturated=crab_saturated or drift_saturated,
             depth_saturated=depth_saturated, active=active and dt > 0.0,

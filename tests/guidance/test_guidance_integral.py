@@ -106,7 +106,7 @@ def make(hand=LEFT_HANDED, turns=2, **integral):
 @HANDS
 def test_outward_error_turns_the_heading_inward(hand):
     """Held outside the circle, the estimate grows and the heading turns toward the axis."""
-    h, g = make(hand, current_filter=0.0)
+    h, g = make(hand, current_gain=0.0)
     s, t = 1.0, 0.0
     first = None
     for _ in range(400):
@@ -126,7 +126,7 @@ def test_outward_error_turns_the_heading_inward(hand):
 
 def test_estimate_integrates_the_cross_track_error_at_the_gain():
     """One step adds k * phi(chi_p) * Delta*y_e/sqrt(Delta^2+y_e^2) * dt."""
-    h, g = make(LEFT_HANDED, gain=0.01, current_filter=0.0)
+    h, g = make(LEFT_HANDED, gain=0.01, current_gain=0.0)
     s = 1.0
     g.update(*on_path(h, s, 0.04), 0.0)          # first pose: dt = 0
     assert g.theta == [0.0, 0.0, 0.0]
@@ -141,8 +141,8 @@ def test_estimate_integrates_the_cross_track_error_at_the_gain():
 
 
 def test_long_gap_counts_as_max_step():
-    h, g1 = make(LEFT_HANDED, max_step=0.25, current_filter=0.0)
-    _, g2 = make(LEFT_HANDED, max_step=0.25, current_filter=0.0)
+    h, g1 = make(LEFT_HANDED, max_step=0.25, current_gain=0.0)
+    _, g2 = make(LEFT_HANDED, max_step=0.25, current_gain=0.0)
     p = on_path(h, 1.0, 0.04)
     g1.update(*p, 0.0)
     g1.update(*p, 10.0)      # a 10 s gap
@@ -176,9 +176,11 @@ def test_estimates_start_only_once_the_vehicle_comes_within_engage_band(hand):
         t += 0.05
         assert not out.fallback and not out.compensation.active
         assert not out.compensation.engaged
-    assert g.theta == [0.0, 0.0, 0.0] and g.current_measured == [0.0, 0.0]
-    assert g.depth_correction == 0.0 and out.compensation.crab == 0.0
-    assert out.psi_d == out.chi_d
+    assert g.theta == [0.0, 0.0, 0.0] and g.depth_correction == 0.0
+    assert out.compensation.crab == 0.0 and out.psi_d == out.chi_d
+    # The drift measurement runs on the approach (the motion across the heading reads as a
+    # current across it) but enters the heading only once engaged.
+    assert math.hypot(*g.current_measured) > 0.01
     out = g.update(*on_path(h, s, 0.09), t, tangent_heading(h, s))
     t += 0.05
     assert out.compensation.engaged and out.compensation.active
@@ -213,7 +215,7 @@ def test_crab_relation_solves_the_course_keeping_kinematics():
 def test_along_current_in_the_crab_is_bounded():
     """An estimate of the current along the course beyond along_current_max * u_d counts
     as that bound in the crab relation."""
-    h, g = make(LEFT_HANDED, along_current_max=0.5, current_filter=0.0, crab_max=1.5)
+    h, g = make(LEFT_HANDED, along_current_max=0.5, current_gain=0.0, crab_max=1.5)
     out = g.update(*on_path(h, 1.0), 0.0)
     chi = out.chi_d
     n, t = (-math.sin(chi), math.cos(chi)), (math.cos(chi), math.sin(chi))
@@ -239,6 +241,7 @@ def test_reset_on_a_new_path(hand):
     g.reset()
     assert g.theta == [0.0, 0.0, 0.0] and g.depth_correction == 0.0
     assert g.current_measured == [0.0, 0.0] and not g.engaged
+    assert g.sway_coefficient == 0.0 and g.surge_measured == 0.0
     _, fresh = make(hand, turns=1)
     for k in range(50):
         p = on_path(h, 0.5 + 0.01 * k, 0.03)
@@ -248,7 +251,7 @@ def test_reset_on_a_new_path(hand):
 
 def test_anti_windup_while_the_heading_correction_is_saturated():
     """At crab_max the estimate stops growing; when the error reverses it unwinds at once."""
-    h, g = make(LEFT_HANDED, gain=0.05, crab_max=0.1, current_filter=0.0)
+    h, g = make(LEFT_HANDED, gain=0.05, crab_max=0.1, current_gain=0.0)
     t, s = 0.0, 1.0
     perps = []
     for k in range(2000):
@@ -272,8 +275,48 @@ def test_anti_windup_while_the_heading_correction_is_saturated():
     assert abs(b - cx * math.sin(out.chi_d) + cy * math.cos(out.chi_d)) < before
 
 
+def test_drift_measurement_recovers_surge_sway_and_current():
+    """Poses of the measurement's own model, v_g = u t(psi) - K r_s n(psi) + (c . n) n with
+    r_s the yaw rate through tau_s, on a turning path with a heading oscillation: the
+    gradient estimator converges to (u, K, c)."""
+    u, k_sway, c = 0.06, 0.21, (0.012, -0.016)
+    p = IntegralParams()
+    h = generate_helix(START, TARGET, AXIS, R, 5, LEFT_HANDED).helix
+    g = IntegralLosGuidance(h, LosParams(lookahead=0.3), p)
+    x, y, dt, r_s = 1.0, 1.0, 0.05, 0.0
+    for k in range(int(400.0 / dt)):
+        t = k * dt
+        r = 0.05 + 0.2 * math.cos(2.0 * math.pi * t / 8.0)      # turn + limit cycle
+        psi = 0.05 * t + 0.2 * 8.0 / (2.0 * math.pi) * math.sin(2.0 * math.pi * t / 8.0)
+        g._measure_drift(x, y, psi, 0.08, dt if k else 0.0, True)
+        r_s += dt / p.sway_time_constant * (r - r_s)
+        n = (-math.sin(psi), math.cos(psi))
+        v = -k_sway * r_s + c[0] * n[0] + c[1] * n[1]
+        x += (u * math.cos(psi) + v * n[0]) * dt
+        y += (u * math.sin(psi) + v * n[1]) * dt
+    assert g.surge_measured == pytest.approx(u, abs=0.002)
+    assert g.sway_coefficient == pytest.approx(k_sway, abs=0.03)
+    np.testing.assert_allclose(g.current_measured, c, atol=0.002)
+
+
+def test_sway_feedforward_follows_the_path_turn_from_the_engagement():
+    """b_m = -K r_p: zero before the engagement, then r_p rises to s u_g / R^H through
+    tau_p (63% after tau_p)."""
+    h, g = make(LEFT_HANDED, turns=2)
+    g.sway_coefficient, g.surge_measured = 0.2, 0.06
+    assert g._sway() == 0.0
+    dt, tau = 0.05, g.integral.turn_time_constant
+    for _ in range(int(round(tau / dt))):
+        g._follow_turn(0.08, dt)
+    steady = -0.2 * h.sign * 0.06 / h.radius
+    assert g._sway() == pytest.approx(steady * (1.0 - math.exp(-1.0)), rel=0.01)
+    for _ in range(int(round(10.0 * tau / dt))):
+        g._follow_turn(0.08, dt)
+    assert g._sway() == pytest.approx(steady, rel=1e-3)
+
+
 def test_projection_bounds_every_estimate():
-    h, g = make(LEFT_HANDED, gain=5.0, crab_max=1.5, drift_max=0.01, current_filter=0.0)
+    h, g = make(LEFT_HANDED, gain=5.0, crab_max=1.5, drift_max=0.01, current_gain=0.0)
     t = 0.0
     for k in range(400):
         out = g.update(*on_path(h, 1.0 + 0.01 * k, 0.09), t)
@@ -284,7 +327,7 @@ def test_projection_bounds_every_estimate():
 
 def test_depth_integral_removes_the_slope_offset():
     """Held at the helix depth ahead (as Algorithm 2's z_d asks), c_z integrates it back."""
-    h, g = make(LEFT_HANDED, depth_gain=0.05, depth_correction_max=0.05, current_filter=0.0)
+    h, g = make(LEFT_HANDED, depth_gain=0.05, depth_correction_max=0.05, current_gain=0.0)
     t = 0.0
     out = g.update(*on_path(h, 1.0), t)
     dz = 0.01
@@ -377,10 +420,9 @@ def both_modes(scenario, seed, extra):
 
 
 # Max error after landing [m] the integral mode stays within on the package defaults
-# (Table I), seeds 1-3: the targets where they are met (0.06 m at 0.02 m/s on N = 2,
-# 0.10 m at 0.04 m/s on N = 1), else what is met (README "Guidance modes").
-BOUND_002 = {'paper_n1': 0.10, 'paper_n2': 0.06}
-BOUND_004 = {'paper_n1': 0.10, 'paper_n2': 0.12}
+# (Table I), seeds 1-3: the targets (README "Guidance modes").
+BOUND_002 = {'paper_n1': 0.06, 'paper_n2': 0.06}
+BOUND_004 = {'paper_n1': 0.10, 'paper_n2': 0.10}
 SEEDS = pytest.mark.parametrize('seed', [1, 2, 3])
 SCENARIOS = pytest.mark.parametrize('scenario', ['paper_n1', 'paper_n2'])
 
