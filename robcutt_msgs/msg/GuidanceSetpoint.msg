@@ -57,3 +57,13 @@ bool heading_compensation_saturated
 
 # True while the depth correction is at its bound.
 bool depth_compensation_saturated
+
+# u_m: measured ground speed along the heading [m/s].
+float64 surge_measured
+
+# K: measured sway coefficient, sway = -K x (yaw rate through the sway lag) [m].
+float64 sway_coefficient
+
+# True once the vehicle has come within engage_band of the projection circle (latched per
+# path): the compensation acts on the heading and the depth from then on.
+bool compensation_engaged

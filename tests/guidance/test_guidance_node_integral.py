@@ -83,7 +83,11 @@ def test_guidance_node_integral_mode_equals_the_pure_module(probe, tmp_path):
         assert m.crab_angle == c.crab and m.depth_correction == c.depth_correction
         assert m.heading_compensation_saturated == c.heading_saturated
         assert m.depth_compensation_saturated == c.depth_saturated
+        assert (m.surge_measured, m.sway_coefficient) == (c.surge_measured,
+                                                          c.sway_coefficient)
+        assert m.compensation_engaged == c.engaged
     # The estimates moved: outward error, deeper than the path.
     last = by_stamp[T0 + (len(seq) - 1) * PERIOD]
     assert last.drift_lateral != 0.0 and last.crab_angle != 0.0
+    assert last.compensation_engaged and last.surge_measured > 0.0
     assert last.depth_correction < 0.0

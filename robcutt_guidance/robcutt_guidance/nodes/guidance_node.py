@@ -177,6 +177,9 @@ def setpoint_message(out: GuidanceOutput, header) -> GuidanceSetpoint:
     msg.depth_correction = comp.depth_correction
     msg.heading_compensation_saturated = bool(comp.heading_saturated)
     msg.depth_compensation_saturated = bool(comp.depth_saturated)
+    msg.surge_measured = comp.surge_measured
+    msg.sway_coefficient = comp.sway_coefficient
+    msg.compensation_engaged = bool(comp.engaged)
     return msg
 
 
