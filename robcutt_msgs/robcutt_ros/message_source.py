@@ -242,9 +242,13 @@ class PublisherGuard:
     (``dropped``) and logged (an ERROR the first time, then a throttled count). A
     publisher whose node the graph cannot name yet (its node's discovery info is late)
     is re-checked for ``pending_timeout`` s before its newest message is dropped.
-    ``check_graph()`` (called periodically) logs an ERROR when a publisher of another
-    node appears on the topic and sets ``foreign_present`` while one is there; the owner
-    decides what that means for the actuator. ``allowed`` empty: no check at all.
+
+    ``foreign_present`` says a publisher of another node is on the topic; the owner
+    decides what that means for the actuator. It is set, with an ERROR naming that node
+    the first time, as soon as a message from it is dropped: that message is the proof,
+    so it does not wait for the graph. ``check_graph()`` (called periodically) sets it
+    from the graph: an ERROR when a publisher of another node appears, a WARNING when it
+    is gone, and ``foreign_present`` while one is listed. ``allowed`` empty: no check.
     """
 
     def __init__(self, node, msg_type, topic: str, qos_profile, allowed, callback,
@@ -287,6 +291,7 @@ class PublisherGuard:
         else:
             log.warning(f'{self.topic}: dropped {count} messages from {path}',
                         throttle_duration_sec=5.0)
+        self._report(self._reported | {path})     # it sent: it is there, now
 
     def check_pending(self) -> None:
         """Decide the messages whose publisher could not be named on arrival."""
@@ -303,8 +308,11 @@ class PublisherGuard:
         self.check_pending()
         if not self.allowed:
             return
-        foreign = {node_path(owner) for owner in self.directory.publishers().values()
-                   } - self.allowed
+        self._report({node_path(owner) for owner in self.directory.publishers().values()
+                      } - self.allowed)
+
+    def _report(self, foreign: set) -> None:
+        """Make ``foreign`` the foreign publishers now; log who came and who went."""
         log = self._node.get_logger()
         for path in sorted(foreign - self._reported):
             log.error(f'second publisher on {self.topic}: {path}, not one of '

@@ -6,12 +6,14 @@
    the vehicle's log names the intruder, the summary counts its dropped commands. It
    also holds silent publishers on ``pose`` and ``surge/effort``, topics the launcher's
    monitor does not subscribe to: the launcher names them from the graph.
-2. The default ``safe``: once an intruder appears, the vehicle applies the safe
-   command (the poses are those of the plant stepped with the safe command from one
-   step on), and says so.
+2. The default ``safe``, with either executor (``ROBCUTT_EXECUTOR``): once an intruder
+   appears, the vehicle applies the safe command (the poses are those of the plant
+   stepped with the safe command from one step on) from its first dropped command on,
+   and says so.
 3. The launcher's discovery flags: --across-hosts needs --peer or --whole-subnet.
 """
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -131,38 +133,63 @@ def test_an_intruder_on_fin_command_changes_nothing_and_is_named_and_counted(tmp
     assert "dropped fin commands from foreign publishers: {'/intruder': " in log
 
 
-STEPS = 200
+MAX_STEPS = 4000         # the vehicle's own bound (200 s of sim time); the test stops it
+SAFE_STEPS = 60          # the test stops the run this many poses after the switch shows
 SAFE = FinSetpoint.safe(VehicleParams().fins.amplitude_min, VehicleParams().fins.phase_initial)
+CRUISE = FinSetpoint(1.2, 1.0, 0.5236, 0.6981, 0.05)
+HOSTILE = FinSetpoint(2.0, -2.0, 0.5236, 0.6981, 0.0)
 
 
-def test_by_default_a_foreign_publisher_makes_the_fins_safe(probe, tmp_path):
-    """The vehicle alone in lockstep, answered by the probe (its allowed publisher); a
-    second node starts publishing FinCommand at step 20: from some step on, the plant
-    is stepped with the safe command, never with the intruder's."""
+def _replay(switch: int, steps: int) -> dict:
+    """Stamp [ns] -> measured position of the plant stepped with CRUISE, then SAFE from
+    step ``switch`` on, for the poses of steps 0 .. steps - 1."""
+    vehicle = SimulatedVehicle(VehicleParams(), 4)
+    out = {}
+    for k in range(steps):
+        m = vehicle.measure()
+        if m is not None:
+            out[k * 50_000_000] = (m.x, m.y, m.z)
+        vehicle.step(CRUISE if k < switch else SAFE)
+    return out
+
+
+@pytest.mark.timeout(300)
+@pytest.mark.parametrize('executor', ['single', 'events'])
+def test_by_default_a_foreign_publisher_makes_the_fins_safe(probe, tmp_path, monkeypatch,
+                                                            executor):
+    """The vehicle alone in lockstep (on each executor), answered by the probe (its
+    allowed publisher); a second node starts publishing FinCommand at step 20. The plant
+    is stepped with the safe command from one step on, never with the intruder's, and
+    the vehicle names the intruder as soon as it dropped its first command, not at its
+    next graph check. The run goes on until the switch shows in the poses (a deadline,
+    not a step count), so the test does not race the end of the run."""
+    monkeypatch.setenv('ROBCUTT_EXECUTOR', executor)       # the node inherits it
     ns = unique_namespace('guard')
     proc = start_node('robcutt_sim', 'vehicle', ns,
-                      {'node': {'clock_mode': 'lockstep', 'seed': 4, 'max_steps': STEPS,
+                      {'node': {'clock_mode': 'lockstep', 'seed': 4, 'max_steps': MAX_STEPS,
                                 'fin_command_publishers': '/test_probe'}}, tmp_path)
     node = probe.node
     intruder_node = rclpy.create_node('intruder', context=probe.context)
     probe.executor.add_node(intruder_node)
     cmd_pub = node.create_publisher(FinCommand, f'/{ns}/{topics.FIN_COMMAND}', qos.CONTROL)
     bad_pub = []
-    cruise = FinSetpoint(1.2, 1.0, 0.5236, 0.6981, 0.05)
+    cruise_only = _replay(MAX_STEPS, MAX_STEPS)
     poses = {}
+    diverged = []          # step of the first pose that is not the cruise run's
 
     def on_pose(msg):
         stamp = stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec)
-        if stamp in poses:
-            return
-        poses[stamp] = msg
         k = round(stamp / 50_000_000)
+        if stamp not in poses:
+            poses[stamp] = msg
+            p = msg.pose.position
+            if not diverged and (p.x, p.y, p.z) != cruise_only.get(stamp):
+                diverged.append(k)
         if k == 20 and not bad_pub:
             bad_pub.append(intruder_node.create_publisher(
                 FinCommand, f'/{ns}/{topics.FIN_COMMAND}', qos.CONTROL))
-        for pub, setpoint in [(cmd_pub, cruise)] + [(p, FinSetpoint(2.0, -2.0, 0.5236,
-                                                                     0.6981, 0.0))
-                                                    for p in bad_pub]:
+        # every copy is answered: the first pose is re-sent until an answer arrives
+        for pub, setpoint in [(cmd_pub, CRUISE)] + [(b, HOSTILE) for b in bad_pub]:
             cmd = FinCommand()
             cmd.header.stamp = msg.header.stamp
             (cmd.freq_left, cmd.freq_right, cmd.amplitude, cmd.phase,
@@ -170,34 +197,40 @@ def test_by_default_a_foreign_publisher_makes_the_fins_safe(probe, tmp_path):
             pub.publish(cmd)
     node.create_subscription(PoseStamped, f'/{ns}/{topics.POSE}', on_pose, qos.CONTROL)
     node.create_subscription(Clock, '/clock', lambda m: None, qos.CLOCK)
+
+    def safe_long_enough() -> bool:
+        return bool(diverged) and len(poses) >= diverged[0] + SAFE_STEPS
     try:
-        assert probe.spin_until(lambda: proc.poll() is not None, 120)
+        assert probe.spin_until(lambda: safe_long_enough() or proc.poll() is not None, 180)
+        assert safe_long_enough(), f'the fins never went safe ({len(poses)} poses)'
     finally:
         code = stop(proc)
     assert code == 0
     log = (tmp_path / 'vehicle.log').read_text()
     assert f'second publisher on /{ns}/fin_command: /intruder' in log
     assert 'applying the safe command (node.on_foreign_publisher = safe)' in log
+    dropped = re.search(r"dropped fin commands from foreign publishers: \{'/intruder': "
+                        r"(\d+)\}", log)
+    assert dropped, log[-2000:]
+    dropped = int(dropped.group(1))
 
-    def replay(switch: int) -> dict:
-        vehicle = SimulatedVehicle(VehicleParams(), 4)
-        out = {}
-        for k in range(STEPS):
-            m = vehicle.measure()
-            if m is not None:
-                out[k * 50_000_000] = (m.x, m.y, m.z)
-            vehicle.step(cruise if k < switch else SAFE)
-        return out
     got = {s: (p.pose.position.x, p.pose.position.y, p.pose.position.z)
            for s, p in poses.items()}
-    cruise_only = replay(STEPS)
-    assert sorted(got) == sorted(cruise_only)
-    diverged = [s for s in sorted(got) if got[s] != cruise_only[s]]
-    assert diverged, 'the fins never went safe'
+    last = round(max(got) / 50_000_000)
+    assert sorted(got) == sorted(_replay(last + 1, last + 1))
     # the tracking latency (75 ms) shows a change of command two or three poses later
-    first = round(diverged[0] / 50_000_000)
-    switch = [j for j in range(max(20, first - 4), first) if replay(j) == got]
+    first = diverged[0]
+    switch = [j for j in range(max(20, first - 4), first) if _replay(j, last + 1) == got]
     assert switch, 'not the safe command from one step on'   # never the intruder's
+    # The first dropped command proves the intruder is there: the vehicle names it at
+    # once (the line after the drop, or earlier from the graph), not at its next graph
+    # check, and the fins are safe from the next step on.
+    lines = log.splitlines()
+    first_drop = next(i for i, line in enumerate(lines)
+                      if f'/{ns}/fin_command from /intruder, not from' in line)
+    named = next(i for i, line in enumerate(lines) if 'second publisher on' in line)
+    assert named <= first_drop + 1, lines[first_drop:named + 1]
+    assert dropped >= 1
 
 
 @pytest.mark.parametrize('flags, message', [

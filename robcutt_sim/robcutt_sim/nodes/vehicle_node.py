@@ -47,6 +47,7 @@ frequency, neutral deflection) and publishes that state, then exits with code
 from __future__ import annotations
 
 import dataclasses
+import math
 import signal
 import threading
 import time
@@ -172,7 +173,9 @@ class VehicleNode(ManagedNode):
         self.fin_guard = PublisherGuard(self, FinCommand, topics.FIN_COMMAND, qos.CONTROL,
                                         allowed, self._on_fin_command_if_active)
         self.track(self._destroy_fin_guard)
-        self.create_timer(GRAPH_CHECK_PERIOD, self.fin_guard.check_graph)
+        # checked before every step (advance), and by a timer while no step is made
+        self._graph_checked = -math.inf     # [s] monotonic time of the last check
+        self.create_timer(GRAPH_CHECK_PERIOD, lambda: self.check_fin_publishers(False))
         # stamp [ns] -> target_reached of the newest guidance setpoints (stop_at_target)
         self._reached: dict = {}
         if self.lockstep and self.settings.stop_at_target:
@@ -188,6 +191,22 @@ class VehicleNode(ManagedNode):
     def _on_fin_command_if_active(self, msg: FinCommand) -> None:
         if self.active:       # fins move only on a command received while active
             self._on_fin_command(msg)
+
+    def check_fin_publishers(self, due_only: bool = True) -> None:
+        """Check who publishes ``fin_command`` (the graph).
+
+        :meth:`advance` calls it before each step, in both clock modes, so the check runs
+        at least every GRAPH_CHECK_PERIOD of wall time while the plant steps, however an
+        executor schedules its timers (``due_only``: only if the last check is that old);
+        the timer calls it every period (``due_only`` false), so a second publisher is
+        also logged while the vehicle does not step.
+        """
+        now = time.monotonic()
+        if self.fin_guard is None or (due_only and
+                                      now - self._graph_checked < GRAPH_CHECK_PERIOD):
+            return
+        self._graph_checked = now
+        self.fin_guard.check_graph()
 
     def _destroy_fin_guard(self) -> None:
         guard, self.fin_guard = getattr(self, 'fin_guard', None), None
@@ -273,6 +292,7 @@ class VehicleNode(ManagedNode):
         if safe and self._command is not None:
             self.get_logger().warning('fin command stale: applying the safe command',
                                       throttle_duration_sec=1.0)
+        self.check_fin_publishers()
         if self.fin_guard.foreign_present and self.settings.on_foreign_publisher == 'safe':
             setpoint = self._safe
             self.get_logger().warning('a foreign publisher on fin_command: applying the safe '
