@@ -27,7 +27,9 @@ Who may drive the fins: the fin driver takes ``fin_command`` only from the nodes
 in ``node.fin_command_publishers`` (the allocation node by default), by the publisher
 GID of each message (:class:`robcutt_ros.message_source.PublisherGuard`). A command
 from any other publisher is dropped, counted and logged; a second publisher on the
-topic is logged as an error, and while it is there ``node.on_foreign_publisher`` says
+topic (known from its first dropped command, or from the graph, which the node checks
+before each step once a period of wall time ``GRAPH_CHECK_PERIOD`` has passed, and by a
+timer) is logged as an error, and while it is there ``node.on_foreign_publisher`` says
 what the fins do: ``safe`` (default) applies the safe command, ``ignore`` goes on with
 the allocation's commands.
 
@@ -195,11 +197,11 @@ class VehicleNode(ManagedNode):
     def check_fin_publishers(self, due_only: bool = True) -> None:
         """Check who publishes ``fin_command`` (the graph).
 
-        :meth:`advance` calls it before each step, in both clock modes, so the check runs
-        at least every GRAPH_CHECK_PERIOD of wall time while the plant steps, however an
-        executor schedules its timers (``due_only``: only if the last check is that old);
-        the timer calls it every period (``due_only`` false), so a second publisher is
-        also logged while the vehicle does not step.
+        :meth:`advance` calls it before each step, in both clock modes (``due_only``: only
+        once GRAPH_CHECK_PERIOD of wall time has passed since the last check), so while the
+        plant steps the check runs at the first step of each period, however an executor
+        schedules its timers; the timer calls it every period (``due_only`` false), so a
+        second publisher is also logged while the vehicle does not step.
         """
         now = time.monotonic()
         if self.fin_guard is None or (due_only and
