@@ -27,7 +27,9 @@ Who may drive the fins: the fin driver takes ``fin_command`` only from the nodes
 in ``node.fin_command_publishers`` (the allocation node by default), by the publisher
 GID of each message (:class:`robcutt_ros.message_source.PublisherGuard`). A command
 from any other publisher is dropped, counted and logged; a second publisher on the
-topic is logged as an error, and while it is there ``node.on_foreign_publisher`` says
+topic (known from its first dropped command, or from the graph, which the node checks
+before each step once a period of wall time ``GRAPH_CHECK_PERIOD`` has passed, and by a
+timer) is logged as an error, and while it is there ``node.on_foreign_publisher`` says
 what the fins do: ``safe`` (default) applies the safe command, ``ignore`` goes on with
 the allocation's commands.
 
@@ -47,6 +49,7 @@ frequency, neutral deflection) and publishes that state, then exits with code
 from __future__ import annotations
 
 import dataclasses
+import math
 import signal
 import threading
 import time
@@ -172,7 +175,9 @@ class VehicleNode(ManagedNode):
         self.fin_guard = PublisherGuard(self, FinCommand, topics.FIN_COMMAND, qos.CONTROL,
                                         allowed, self._on_fin_command_if_active)
         self.track(self._destroy_fin_guard)
-        self.create_timer(GRAPH_CHECK_PERIOD, self.fin_guard.check_graph)
+        # checked before every step (advance), and by a timer while no step is made
+        self._graph_checked = -math.inf     # [s] monotonic time of the last check
+        self.create_timer(GRAPH_CHECK_PERIOD, lambda: self.check_fin_publishers(False))
         # stamp [ns] -> target_reached of the newest guidance setpoints (stop_at_target)
         self._reached: dict = {}
         if self.lockstep and self.settings.stop_at_target:
@@ -188,6 +193,22 @@ class VehicleNode(ManagedNode):
     def _on_fin_command_if_active(self, msg: FinCommand) -> None:
         if self.active:       # fins move only on a command received while active
             self._on_fin_command(msg)
+
+    def check_fin_publishers(self, due_only: bool = True) -> None:
+        """Check who publishes ``fin_command`` (the graph).
+
+        :meth:`advance` calls it before each step, in both clock modes (``due_only``: only
+        once GRAPH_CHECK_PERIOD of wall time has passed since the last check), so while the
+        plant steps the check runs at the first step of each period, however an executor
+        schedules its timers; the timer calls it every period (``due_only`` false), so a
+        second publisher is also logged while the vehicle does not step.
+        """
+        now = time.monotonic()
+        if self.fin_guard is None or (due_only and
+                                      now - self._graph_checked < GRAPH_CHECK_PERIOD):
+            return
+        self._graph_checked = now
+        self.fin_guard.check_graph()
 
     def _destroy_fin_guard(self) -> None:
         guard, self.fin_guard = getattr(self, 'fin_guard', None), None
@@ -273,6 +294,7 @@ class VehicleNode(ManagedNode):
         if safe and self._command is not None:
             self.get_logger().warning('fin command stale: applying the safe command',
                                       throttle_duration_sec=1.0)
+        self.check_fin_publishers()
         if self.fin_guard.foreign_present and self.settings.on_foreign_publisher == 'safe':
             setpoint = self._safe
             self.get_logger().warning('a foreign publisher on fin_command: applying the safe '
