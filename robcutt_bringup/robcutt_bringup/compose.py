@@ -142,13 +142,15 @@ def parse_arguments(argv: list) -> argparse.Namespace:
 def _subscriptions_of(name: str, nodes: list) -> frozenset:
     """Return (topic, node) pairs of what node ``name`` subscribes to.
 
-    The topics of ``nodes`` that node ``name`` subscribes to, as the publishing side sees it.
+    The topics of ``nodes`` that node ``name`` (in their namespace) subscribes to, as the
+    publishing side sees it.
     """
     found = set()
     for node in nodes:
         for pub in node.publishers:
             infos = node.get_subscriptions_info_by_topic(pub.topic_name)
-            if any(i.node_name == name for i in infos):
+            if any(i.node_name == name and i.node_namespace == node.get_namespace()
+                   for i in infos):
                 found.add(pub.topic_name)
     return frozenset(found)
 

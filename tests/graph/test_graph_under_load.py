@@ -15,11 +15,13 @@ import subprocess
 
 import numpy as np
 import pytest
+from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 
 from graph_tools import launcher_pids, pid_gone
 from robcutt_bringup.processes import executable_path
 from robcutt_bringup.trajectory import read_csv
+from robcutt_common import topics
 from robcutt_ros import qos
 
 pytestmark = pytest.mark.graph
@@ -88,15 +90,23 @@ SIGINT_AT = (0.0, 0.5, 3.0, 8.0, 15.0)
 
 @pytest.mark.timeout(900)
 def test_sigint_under_load_five_times_gives_a_clean_exit_and_a_summary(busy, probe, tmp_path):
-    clock = []
-    probe.node.create_subscription(Clock, '/clock', lambda m: clock.append(
-        m.clock.sec + m.clock.nanosec * 1e-9), qos.CLOCK)
     for i, at in enumerate(SIGINT_AT):
-        clock.clear()
+        # Each run in its own namespace, its sim time from its own ground truth: a
+        # subscription shared by the runs (/clock) still held the samples of the run
+        # before, which went on to 9.35 s while its launcher stopped, and the next run
+        # got its SIGINT before it had any data.
+        namespace = f'load{i}'
+        clock = []
+        truth = probe.node.create_subscription(
+            Odometry, f'/{namespace}/{topics.GROUND_TRUTH}',
+            lambda m, clock=clock: clock.append(m.header.stamp.sec
+                                                + m.header.stamp.nanosec * 1e-9),
+            qos.CONTROL)
         run_dir = tmp_path / f'run{i}'
         launcher = subprocess.Popen(
             [executable_path('robcutt_bringup', 'bringup'), '--scenario', 'paper_n1',
              '--clock', 'lockstep', '--json', '--quiet', '--run-dir', str(run_dir),
+             '--namespace', namespace,
              '--domain-id', os.environ['ROS_DOMAIN_ID'], '--allow-shared-domain',
              '--record', str(tmp_path / f'bag{i}')],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -108,6 +118,7 @@ def test_sigint_under_load_five_times_gives_a_clean_exit_and_a_summary(busy, pro
             launcher.send_signal(signal.SIGINT)
             out, err = launcher.communicate(timeout=60)
         finally:
+            probe.node.destroy_subscription(truth)
             if launcher.poll() is None:
                 launcher.kill()
                 launcher.wait()

@@ -329,7 +329,7 @@ class VehicleNode(ManagedNode):
                                   self.pub_wrench)))
 
     def outputs_subscribed_by(self, name: str, outputs=None) -> bool:
-        """Return True once node ``name`` subscribes to each of ``outputs``.
+        """Return True once node ``name`` of this namespace subscribes to each of ``outputs``.
 
         ``outputs`` are names of :meth:`outputs` (None = every output topic of this node);
         and each of those publishers must be matched with every subscription the graph
@@ -337,13 +337,24 @@ class VehicleNode(ManagedNode):
         before that is lost to it).
         """
         by_name = self.outputs()
+        namespace = self.get_namespace()
         for pub in (by_name.values() if outputs is None else (by_name[o] for o in outputs)):
             infos = self.get_subscriptions_info_by_topic(pub.topic_name)
-            if not any(i.node_name == name for i in infos):
+            if not any(i.node_name == name and i.node_namespace == namespace for i in infos):
                 return False
             if pub.get_subscription_count() < len(infos):
                 return False
         return True
+
+    def subscribers_of_outputs(self) -> str:
+        """``topic: ns/node (GID), ...`` of every output's subscriptions, for the log."""
+        lines = []
+        for pub in self.outputs().values():
+            infos = self.get_subscriptions_info_by_topic(pub.topic_name)
+            who = ', '.join(f'{i.node_namespace.rstrip("/")}/{i.node_name} '
+                            f'({bytes(i.endpoint_gid[:6]).hex()})' for i in infos)
+            lines.append(f'{pub.topic_name} [{pub.get_subscription_count()} matched]: {who}')
+        return '; '.join(lines)
 
     def finished(self) -> bool:
         return (0 < self.settings.max_steps <= self._steps
@@ -485,7 +496,10 @@ def wait_for_subscribers(node: VehicleNode, executor) -> None:
                                       f'{node.settings.startup_timeout} s; starting anyway')
             return
         executor.spin_once(timeout_sec=0.05)
+    if not running():
+        return
     node.get_logger().info(f'{", ".join(names)} subscribe to their outputs: starting')
+    node.get_logger().debug(f'subscriptions: {node.subscribers_of_outputs()}')
 
 
 _STOP = threading.Event()    # set by SIGINT / SIGTERM (see spin)
