@@ -45,6 +45,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.utilities import remove_ros_args
 
 from robcutt_bringup import cli_options as cli
+from robcutt_ros.message_source import node_path, resolve_node
 from robcutt_ros.node_main import (arm_stop_deadline, dump_stacks_on_sigusr1, make_executor,
                                    profile_folder, profiled, spin_until_shutdown)
 
@@ -142,15 +143,15 @@ def parse_arguments(argv: list) -> argparse.Namespace:
 def _subscriptions_of(name: str, nodes: list) -> frozenset:
     """Return (topic, node) pairs of what node ``name`` subscribes to.
 
-    The topics of ``nodes`` that node ``name`` (in their namespace) subscribes to, as the
-    publishing side sees it.
+    The topics of ``nodes`` that node ``name`` (relative: in their namespace) subscribes to,
+    as the publishing side sees it.
     """
     found = set()
     for node in nodes:
+        wanted = resolve_node(name, node.get_namespace())
         for pub in node.publishers:
             infos = node.get_subscriptions_info_by_topic(pub.topic_name)
-            if any(i.node_name == name and i.node_namespace == node.get_namespace()
-                   for i in infos):
+            if any(node_path((i.node_namespace, i.node_name)) == wanted for i in infos):
                 found.add(pub.topic_name)
     return frozenset(found)
 

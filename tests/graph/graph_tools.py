@@ -70,7 +70,6 @@ def call_service(probe, proc, srv_type, name: str, request, timeout: float = 30.
         assert time.monotonic() < deadline, f'{name}: no answer within {timeout} s'
 
 
-
 def start_node(package: str, executable: str, namespace: str, params: dict, tmp_path,
                name: str | None = None) -> subprocess.Popen:
     """Start one node process from <prefix>/lib/<pkg>/<exe> with a parameter file."""

@@ -64,7 +64,7 @@ from robcutt_common.spec import param, validate
 from robcutt_msgs.msg import FinCommand, GuidanceSetpoint
 from robcutt_ros import qos
 from robcutt_ros.lifecycle import ManagedNode
-from robcutt_ros.message_source import PublisherGuard
+from robcutt_ros.message_source import node_path, PublisherGuard, resolve_node
 from robcutt_ros.node_main import arm_stop_deadline, run_node
 from robcutt_ros.ros_params import log_summary, ParameterBinding
 from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
@@ -329,7 +329,7 @@ class VehicleNode(ManagedNode):
                                   self.pub_wrench)))
 
     def outputs_subscribed_by(self, name: str, outputs=None) -> bool:
-        """Return True once node ``name`` of this namespace subscribes to each of ``outputs``.
+        """Return True once node ``name`` (relative: in this namespace) subscribes to each output.
 
         ``outputs`` are names of :meth:`outputs` (None = every output topic of this node);
         and each of those publishers must be matched with every subscription the graph
@@ -337,24 +337,14 @@ class VehicleNode(ManagedNode):
         before that is lost to it).
         """
         by_name = self.outputs()
-        namespace = self.get_namespace()
+        wanted = resolve_node(name, self.get_namespace())
         for pub in (by_name.values() if outputs is None else (by_name[o] for o in outputs)):
             infos = self.get_subscriptions_info_by_topic(pub.topic_name)
-            if not any(i.node_name == name and i.node_namespace == namespace for i in infos):
+            if not any(node_path((i.node_namespace, i.node_name)) == wanted for i in infos):
                 return False
             if pub.get_subscription_count() < len(infos):
                 return False
         return True
-
-    def subscribers_of_outputs(self) -> str:
-        """``topic: ns/node (GID), ...`` of every output's subscriptions, for the log."""
-        lines = []
-        for pub in self.outputs().values():
-            infos = self.get_subscriptions_info_by_topic(pub.topic_name)
-            who = ', '.join(f'{i.node_namespace.rstrip("/")}/{i.node_name} '
-                            f'({bytes(i.endpoint_gid[:6]).hex()})' for i in infos)
-            lines.append(f'{pub.topic_name} [{pub.get_subscription_count()} matched]: {who}')
-        return '; '.join(lines)
 
     def finished(self) -> bool:
         return (0 < self.settings.max_steps <= self._steps
@@ -499,7 +489,6 @@ def wait_for_subscribers(node: VehicleNode, executor) -> None:
     if not running():
         return
     node.get_logger().info(f'{", ".join(names)} subscribe to their outputs: starting')
-    node.get_logger().debug(f'subscriptions: {node.subscribers_of_outputs()}')
 
 
 _STOP = threading.Event()    # set by SIGINT / SIGTERM (see spin)
