@@ -13,6 +13,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/HelicalPath.msg"
   "msg/GuidanceSetpoint.msg"
   "msg/ControllerState.msg"
+  "msg/StepRecord.msg"
   "action/FollowHelix.action"
   DEPENDENCIES std_msgs geometry_msgs action_msgs
 )

@@ -9,6 +9,7 @@ POSE = 'pose'                          # geometry_msgs/PoseStamped, earth frame
 ODOMETRY = 'odometry'                  # nav_msgs/Odometry, pose + differentiated body twist
 GROUND_TRUTH = 'ground_truth'          # nav_msgs/Odometry, simulation only
 APPLIED_WRENCH = 'applied_wrench'      # geometry_msgs/WrenchStamped, fin forces, sim only
+STEP_RECORD = 'step_record'            # robcutt_msgs/StepRecord, one per step, sim only
 # path generator
 GOAL = 'goal'                          # geometry_msgs/PointStamped, a new target
 HELICAL_PATH = 'helical_path'          # robcutt_msgs/HelicalPath, transient local

@@ -93,6 +93,7 @@ class Source:
     gid: bytes                  # the publisher's GID (16 bytes)
     sequence: int               # its publication sequence number (1, 2, ...)
     source_timestamp: int       # [ns] when it was published (middleware clock)
+    received_timestamp: int = 0  # [ns] when it reached this reader (middleware clock)
 
 
 def gid_bytes(endpoint_gid) -> bytes:
@@ -101,12 +102,18 @@ def gid_bytes(endpoint_gid) -> bytes:
 
 
 class SourcedSubscription(Waitable):
-    """``node.create_subscription`` whose callback is ``callback(msg, source)``."""
+    """``node.create_subscription`` whose callback is ``callback(msg, source)``.
+
+    ``raw``: the callback gets the serialized (CDR) bytes instead of the message, as
+    ``create_subscription(..., raw=True)``, on either executor (rclpy's EventsExecutor
+    cannot hand a plain subscription's callback its message info).
+    """
 
     def __init__(self, node, msg_type, topic: str, qos_profile: QoSProfile, callback,
-                 callback_group=None):
+                 callback_group=None, raw: bool = False):
         super().__init__(callback_group or node.default_callback_group)
         self._node, self.msg_type, self.callback = node, msg_type, callback
+        self.raw = raw
         check_is_valid_msg_type(msg_type)       # imports the type support if needed
         with node.handle:
             self.handle = _rclpy.Subscription(node.handle, msg_type, topic,
@@ -152,8 +159,8 @@ class SourcedSubscription(Waitable):
         data = ctypes.string_at(self._buffer.buffer, self._buffer.buffer_length)
         info = self._info
         source = Source(bytes(info.publisher_gid.data), int(info.publication_sequence_number),
-                        int(info.source_timestamp))
-        return deserialize_message(data, self.msg_type), source
+                        int(info.source_timestamp), int(info.received_timestamp))
+        return (data if self.raw else deserialize_message(data, self.msg_type)), source
 
     async def execute(self, taken_data) -> None:
         if taken_data is not None:

@@ -19,15 +19,16 @@
 * rclpy raises from a take that races with the shutdown of the context; once the
   context is shutting down that is part of a clean stop, not a failure.
 
-Executor: ``ROBCUTT_EXECUTOR=single`` (default) uses the ``SingleThreadedExecutor``,
-``events`` rclpy's C++ ``rclpy.experimental.EventsExecutor`` (opt-in; why it is not the
-default, and what it gains, is in the README's "Performance"). The events executor
-dispatches each message without rebuilding a wait set in Python, which is most of a
-node's CPU at 20 Hz (see ``bench_latency --micro``). Its ``spin()`` does not return on a
-signal (the C++ loop never runs the Python signal handlers), so nodes spin with
-``spin_once`` in a loop: the handlers (Ctrl-C's KeyboardInterrupt, SIGTERM's shutdown)
-run between calls, at most ``SPIN_SLICE`` after the signal. Its subscription callbacks
-take the message only (no ``MessageInfo``), as every robcutt node does.
+Executor: ``ROBCUTT_EXECUTOR=events`` (default) uses rclpy's C++
+``rclpy.experimental.EventsExecutor``, ``single`` the ``SingleThreadedExecutor`` (what
+each costs: ``doc/performance.md``). The events executor dispatches each message
+without rebuilding a wait set in Python, which was most of a node's CPU at 20 Hz (see
+``bench_latency --micro``). Its ``spin()`` does not return on a signal (the C++ loop
+never runs the Python signal handlers), so nodes spin with ``spin_once`` in a loop: the
+handlers (Ctrl-C's KeyboardInterrupt, SIGTERM's shutdown) run between calls, at most
+``SPIN_SLICE`` after the signal. Its subscription callbacks take the message only (no
+``MessageInfo``); a callback that needs the message info uses
+``robcutt_ros.message_source.SourcedSubscription``, which works on both executors.
 
 Profiling (off by default): with ``ROBCUTT_PROFILE=DIR`` in the environment
 (``bringup --profile DIR`` sets it for every process it starts), the process runs under
@@ -46,6 +47,7 @@ import faulthandler
 import os
 import signal
 import sys
+import time
 from typing import Callable, Iterator, Mapping
 
 import rclpy
@@ -55,10 +57,11 @@ from robcutt_common.help_text import exit_codes_block, plain
 
 EXECUTOR_ENV = 'ROBCUTT_EXECUTOR'
 EXECUTORS = ('events', 'single')
-DEFAULT_EXECUTOR = 'single'
+DEFAULT_EXECUTOR = 'events'
 SPIN_SLICE = 0.02  # [s] longest wait inside one spin_once: the latency of a signal
 PROFILE_ENV = 'ROBCUTT_PROFILE'   # a folder: cProfile this process into <folder>/<name>.prof
 STOP_DEADLINE = 3.0  # [s] from the start of a node's stop to its exit, else stacks + exit 1
+ACK_TIMEOUT = 0.5    # [s] at most, at a stop, for every reader to acknowledge what was sent
 
 
 EXIT_OK = 0         # stopped by Ctrl-C, SIGTERM or a shutdown
@@ -214,6 +217,26 @@ def arm_stop_deadline(seconds: float | None = STOP_DEADLINE) -> None:
 def dump_stacks_on_sigusr1() -> None:
     """``kill -USR1 <pid>``: every thread's stack to stderr; the process goes on."""
     faulthandler.register(signal.SIGUSR1, all_threads=True)
+
+
+def wait_for_acks(publishers, timeout: float = ACK_TIMEOUT) -> bool:
+    """Wait until every reader acknowledged every sample of these reliable publishers.
+
+    At most ``timeout`` s in all; True if they all did. A reliable sample that a slow
+    reader has not received yet (its transport buffer was full) is repaired later by
+    its writer, so a process that exits right after publishing can take it along:
+    call this before destroying the node (a best-effort publisher returns at once).
+    """
+    from rclpy.duration import Duration
+    deadline = time.monotonic() + timeout
+    done = True
+    for pub in publishers:
+        left = max(0.0, deadline - time.monotonic())
+        try:
+            done = pub.wait_for_all_acked(Duration(seconds=left)) and done
+        except Exception:        # the context or the publisher is already gone
+            return False
+    return done
 
 
 def spin_until_shutdown(executor: Executor, context=None) -> None:

@@ -5,6 +5,7 @@ import json
 import signal
 import time
 
+import numpy as np
 import pytest
 import yaml
 
@@ -66,9 +67,11 @@ def test_plan_lockstep_with_recorder_and_markers(tmp_path):
     assert vehicle['node']['seed'] == 42 and vehicle['node']['clock_mode'] == 'lockstep'
     assert vehicle['node']['stop_at_target'] is True
     assert vehicle['node']['time_limit'] == 30.0
-    # the monitor on the vehicle's outputs of its summary, the recorder on every output
+    # the monitor on the vehicle's step record (all its summary needs), the recorder on
+    # every output
+    assert vehicle['node']['step_record'] is True
     assert vehicle['node']['wait_for_subscribers'] == \
-        f'bringup_monitor:ground_truth+odometry,recorder,markers:{topics.POSE}'
+        f'bringup_monitor:step_record,recorder,markers:{topics.POSE}'
     assert launch_plan.waited_subscribers(args, composed=True) == 'bringup_monitor,recorder'
     # /clock only where the sim clock is needed: the path generator, the recorder; the
     # event-driven nodes and the markers run on their input stamps
@@ -101,7 +104,8 @@ def test_plan_realtime_runs_on_no_time_limit_in_the_graph(tmp_path):
     settings = _params(tmp_path / 'vehicle.params.yaml')['node']
     assert settings['stop_at_target'] is False and settings['time_limit'] == 0.0  # defaults
     assert settings['clock_mode'] == 'realtime'
-    assert settings['wait_for_subscribers'] == 'bringup_monitor:ground_truth+odometry'
+    assert settings['wait_for_subscribers'] == 'bringup_monitor:step_record'
+    assert settings['step_record'] is True
     for name in ('guidance', 'fin_allocation', 'path_generator'):
         params = _params(tmp_path / f'{name}.params.yaml')
         assert params['use_sim_time'] is False, name
@@ -185,11 +189,13 @@ def test_stop_request_keeps_the_first_signal_and_raises_only_when_checked():
 class FakeMonitor:
     def __init__(self, sim_time=0.0, reached=None, last_truth=None):
         self._t, self.reached_stamp, self.last_truth = sim_time, reached, last_truth
-        self.commands, self.measured, self.truth = {}, {}, {}
-        self.latest_setpoint = None
+        self.latest = None
 
     def sim_time(self):
         return self._t
+
+    def has(self, stamp):
+        return self.last_truth is not None and self.last_truth >= stamp
 
 
 class FakeExecutor:
@@ -198,15 +204,14 @@ class FakeExecutor:
 
 
 def test_watch_ends_at_the_target_or_the_time_limit():
+    """In real time the record that ends the run holds its step's fin command: no wait."""
     monitor = FakeMonitor(sim_time=10.0)
     watch = run_watch.RunWatch(FakeExecutor(), monitor, lockstep=False, period=0.05,
                                time_limit=20.0, say=lambda text: None)
     assert watch.ended() is None
     monitor.reached_stamp = 7
-    monitor.commands[7] = 'command of the step'       # there: no wait
     assert watch.ended() == 'target reached'
     monitor.reached_stamp, monitor._t, monitor.last_truth = None, 20.0, 9
-    monitor.commands[9] = 'command'
     assert watch.ended() == 'time limit'
 
 
@@ -221,40 +226,62 @@ def test_watch_lockstep_limit_is_half_a_period_early_and_a_stall_ends_the_run(ca
     assert 'no new step for 60 s of wall time at t = 19.97 s' in capsys.readouterr().err
 
 
-def test_lockstep_end_waits_for_a_fin_command_the_transport_delivers_late(monkeypatch):
+class RecordMonitor:
+    """The monitor's step bookkeeping (GraphMonitor's methods) on a real StepFile."""
+
+    def __init__(self, tmp_path):
+        from robcutt_bringup.launch.step_file import StepFile
+        self.steps = StepFile(str(tmp_path / 'steps.bin'))
+        self._first_step = self.last_truth = None
+        self.resolve_pending = lambda final=False: None
+
+    def add(self, step: int, stamp: int) -> None:
+        from robcutt_bringup.run.run_log import LOG_COLUMNS
+        self.steps.append(stamp, step, (np.zeros(len(LOG_COLUMNS)), 0, False))
+        self._first_step = step if self._first_step is None else self._first_step
+        self.last_truth = stamp
+
+    def received(self):
+        return self.steps.rows
+
+    def has(self, stamp):
+        from robcutt_bringup.launch.graph_monitor import GraphMonitor
+        return GraphMonitor.has(self, stamp)
+
+    def missing_steps(self, period=None, until=None):
+        from robcutt_bringup.launch.graph_monitor import GraphMonitor
+        return GraphMonitor.missing_steps(self, period, until)
+
+
+def test_lockstep_end_waits_for_records_the_transport_delivers_late(monkeypatch, tmp_path):
     """A starved reliable reader gets a lost sample only at the writer's next heartbeat,
-    and nothing after it before: the other topics go quiet first. The end of a lockstep
-    run waits for every step's fin command, not only for quiet."""
-    from robcutt_bringup.launch.graph_monitor import GraphMonitor
+    and nothing after it before: the records go quiet first. The end of a lockstep run
+    waits for the record of every step up to the last one, not only for quiet."""
     h = 50_000_000
-    monitor = FakeMonitor()
-    monitor.first_truth, monitor.last_truth, monitor.received = 0, 4 * h, lambda: 0
-    monitor.resolve_pending = lambda final=False: None
-    monitor.missing_steps = lambda period, until=None: GraphMonitor.missing_steps(
-        monitor, period, until)
-    for k in range(5):
-        monitor.truth[k * h] = monitor.measured[k * h] = 'row'
-        monitor.commands[k * h] = 'command'
-    del monitor.commands[2 * h], monitor.commands[3 * h], monitor.commands[4 * h]
+    monitor = RecordMonitor(tmp_path)
+    for k in (0, 1):
+        monitor.add(k, k * h)
     clock = {'t': 0.0}
     monkeypatch.setattr(run_watch.time, 'monotonic', lambda: clock['t'])
 
     class LateExecutor:
         def spin_once(self, timeout_sec):
             clock['t'] += timeout_sec
-            if clock['t'] >= 3.0:               # the heartbeat: the held samples arrive
+            if clock['t'] >= 3.0 and monitor.steps.rows == 2:   # the heartbeat
                 for k in (2, 3, 4):
-                    monitor.commands[k * h] = 'command'
+                    monitor.add(k, k * h)
 
+    assert monitor.missing_steps() == 0 and not monitor.has(4 * h)
     run_watch.await_command(LateExecutor(), monitor, 4 * h, lockstep=True, period=0.05)
     assert 3.0 <= clock['t'] < 3.0 + run_watch.QUIET + 0.1
-    assert GraphMonitor.missing_steps(monitor, 0.05, 4 * h) == 0
-    # without the period (no step check) it stops at the first quiet moment, as before
-    del monitor.commands[4 * h]
-    clock['t'] = -10.0                          # the held sample would come at t = 3 s
-    run_watch.await_command(LateExecutor(), monitor, 4 * h, lockstep=True)
-    assert clock['t'] < -10.0 + run_watch.QUIET + 0.1
-    assert 4 * h not in monitor.commands
+    assert monitor.has(4 * h) and monitor.missing_steps(0.05, 4 * h) == 0
+    assert monitor.steps.table()[:, 0].tolist() == [k * h / 1e9 for k in range(5)]
+    # a step lost in the middle (4 of 5 records in the file) is counted
+    (tmp_path / 'lost').mkdir()
+    lost = RecordMonitor(tmp_path / 'lost')
+    for k in (0, 1, 3, 4):
+        lost.add(k, k * h)
+    assert lost.missing_steps(0.05, 4 * h) == 1
 
 
 # --- run_summary: warnings and exit codes ---
@@ -265,7 +292,7 @@ def test_warn_missing_counts_every_missed_message(capsys):
     assert run_summary.warn_missing({'missed_messages': {'pose': 2, 'fin_command': 3},
                                      'missing_steps': 4}) is True
     err = capsys.readouterr().err
-    assert 'missed 5 messages (fin_command: 3, pose: 2, 4 steps without ground truth)' in err
+    assert 'missed 5 messages (fin_command: 3, pose: 2, 4 steps without a record)' in err
 
 
 def test_warn_foreign_names_the_publisher_and_what_happened(capsys):
@@ -296,27 +323,24 @@ def test_the_launcher_keeps_its_names():
     assert launcher.EXIT_CODES == (0, 1, 2, 3, 5, 130, 143)
 
 
-# --- run_log.step_table: the monitor's messages as the in-process loop's table ---
+# --- step_file: the monitor's records as the in-process loop's table ---
 
-def test_step_table_holds_the_last_values_and_applies_the_fin_watchdog():
-    from robcutt_bringup.run.run_log import COL, LOG_COLUMNS, step_table
-    from robcutt_common.fin import FinSetpoint
+def test_step_file_gives_the_table_in_step_order_with_t_from_the_stamps(tmp_path):
+    from robcutt_bringup.launch.step_file import StepFile
+    from robcutt_bringup.run.run_log import COL, LOG_COLUMNS
     ms = 1_000_000
-    t0 = 5_000 * ms                        # the first ground truth's stamp [ns]
-    truth = {t0 + k * ms: tuple(float(k + i) for i in range(8)) for k in (0, 50, 100, 400)}
-    command = FinSetpoint(1.0, 2.0, 0.3, 0.1, 0.2)
-    safe = FinSetpoint.safe(0.5, 0.0)
-    table = step_table(truth, {t0: (9.0,) * 8}, {t0: (0.1, 0.2, 0.3, 0.4)},
-                       {t0 + 50 * ms: (1.0, 2.0, 3.0)}, {t0: (command, 0)}, 0.25, safe,
-                       until_stamp=t0 + 400 * ms)
-    assert table.shape == (4, len(LOG_COLUMNS))
-    assert list(table[:, COL['t']]) == [0.0, 0.05, 0.1, 0.4]
-    assert list(table[:, COL['y']]) == [1.0, 51.0, 101.0, 401.0]
-    assert table[0, COL['x_meas']] == 9.0 and all(table[1:, COL['x_meas']] != 9.0)
-    assert list(table[:, COL['guidance_error']]) == [0.4] * 4            # held
-    assert list(table[:, COL['tau_r']]) == [0.0, 2.0, 2.0, 2.0]          # held from 0.05 s
-    fins = table[:, COL['fin_left_hz']:COL['deflection'] + 1]
-    assert [tuple(r) for r in fins[:3]] == [command.as_tuple()] * 3      # fresh <= 0.25 s
-    assert tuple(fins[3]) == safe.as_tuple()                             # 0.4 s old: safe
-    assert step_table(truth, {}, {}, {}, {}, 0.25, safe, until_stamp=t0 - 1).shape == \
-        (0, len(LOG_COLUMNS))
+    t0 = 1_700_000_000_000 * ms             # a wall-clock stamp: float64 cannot hold it
+    steps = StepFile(str(tmp_path / 'steps.bin'))
+    for k, dt in ((0, 0), (1, 50), (2, 100), (3, 400)):
+        row = np.arange(len(LOG_COLUMNS), dtype=float) + k
+        row[COL['x_meas']] = np.nan if k == 2 else k     # a dropped sample stays NaN
+        steps.append(t0 + dt * ms, k, (row, 0, False))
+    table = steps.table(until_stamp=t0 + 100 * ms)
+    assert table.shape == (3, len(LOG_COLUMNS)) and steps.count(t0 + 100 * ms) == 3
+    assert list(table[:, COL['t']]) == [0.0, 0.05, 0.1]
+    assert list(table[:, COL['y']]) == [COL['y'] + k for k in range(3)]
+    assert np.isnan(table[2, COL['x_meas']]) and table[1, COL['x_meas']] == 1.0
+    assert steps.count() == 4 and steps.last_step() == 3 and steps.last_step(t0) == 0
+    assert steps.table(until_stamp=t0 - 1).shape == (0, len(LOG_COLUMNS))
+    steps.close()
+    assert (tmp_path / 'steps.bin').stat().st_size == 4 * (8 + 8 + 8 * len(LOG_COLUMNS) + 2)

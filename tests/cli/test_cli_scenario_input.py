@@ -159,7 +159,9 @@ def test_bringup_ctrl_c_summary_says_interrupted(tmp_path):
         for line in proc.stderr:
             if line.startswith('  t = '):
                 break
-    done = interrupt(BRINGUP, 'bringup', '--scenario', 'paper_n1',
+    # In real time: the run cannot end before the Ctrl-C (a lockstep paper_n1 can reach
+    # its target within 17 s of wall time, before the Ctrl-C after the first line)
+    done = interrupt(BRINGUP, 'bringup', '--scenario', 'paper_n1', '--clock', 'realtime',
                      '--run-dir', str(tmp_path / 'run'), started=started)
     out = done.stdout
     assert done.returncode == 130, done.stderr

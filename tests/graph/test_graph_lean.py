@@ -4,8 +4,9 @@
    is the same either way.
 2. The vehicle's applied_wrench: only while subscribed, at every n-th step
    (``node.applied_wrench_decimation``); the plant steps the same either way.
-3. The launcher's monitor subscribes only to the topics of its summary, and still names a
-   second publisher on the others (pose, efforts, applied_wrench), from the graph.
+3. The launcher's monitor subscribes only to the vehicle's step record (all its summary
+   needs), and still names a second publisher on the other topics (pose, efforts,
+   applied_wrench, ...), from the graph.
 """
 import gc
 import subprocess
@@ -194,8 +195,10 @@ def test_the_monitor_takes_only_its_summary_topics_and_checks_the_rest_from_the_
         executor = SingleThreadedExecutor()
         for n in (monitor, intruder, observer):
             executor.add_node(n)
-        unsubscribed = (topics.POSE, topics.APPLIED_WRENCH, topics.SURGE_EFFORT,
-                        topics.HEADING_EFFORT, topics.DEPTH_EFFORT)
+        assert SUMMARY_TOPICS == (topics.STEP_RECORD,)
+        unsubscribed = (topics.POSE, topics.ODOMETRY, topics.GROUND_TRUTH, topics.SETPOINT,
+                        topics.WRENCH, topics.FIN_COMMAND, topics.APPLIED_WRENCH,
+                        topics.SURGE_EFFORT, topics.HEADING_EFFORT, topics.DEPTH_EFFORT)
         assert set(unsubscribed) | set(SUMMARY_TOPICS) == set(EXPECTED_PUBLISHERS)
 
         def subscribed(topic: str) -> bool:

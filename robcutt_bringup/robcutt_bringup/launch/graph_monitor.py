@@ -1,110 +1,76 @@
-"""The launcher's view of a running graph: everything needed for progress and summary.
+"""The launcher's view of a running graph: the vehicle's step records, and the helix.
 
-Subscribes (in the run's namespace) to the topics the summary is made of
-(:data:`SUMMARY_TOPICS`: the ground truth, the tracked odometry, the guidance setpoints,
-the combined effort and the fin commands, keyed by stamp) and to the latched helical
-path, and to nothing else: a lockstep step sends each of its other topics (``pose``, the
-three efforts, ``applied_wrench``) to one reader fewer. ``log()`` turns them into the
-same per-step table as the in-process simulation (``run_log.LOG_COLUMNS``), so the same
-metric code and the same CSV writer serve both.
+The vehicle publishes one ``step_record`` (robcutt_msgs/StepRecord) per step: the row of
+the run's log (``run_log.LOG_COLUMNS``) with the fin command it applied, and the
+deadline counts. The monitor subscribes to that and to the latched helical path, and
+to nothing else: the recorder is the only node that takes every topic. Each record is
+appended to a file in the run folder as it arrives (:class:`.step_file.StepFile`), so the
+launcher's memory stays the same over a run of any length; ``log()`` reads the table
+back for the summary and the trajectory, the same table as the in-process run's.
 
 Nothing the summary depends on may be lost silently:
 
-* the subscriptions are reliable and keep-all (``qos.OBSERVER``): a monitor that falls
-  behind on a loaded machine queues messages instead of overwriting them;
-* every message's publication sequence number is checked per publisher: a gap is a
-  message the publisher sent and this monitor never got. ``missed()`` counts them per
-  topic, in real time and in lockstep alike;
-* in lockstep every step publishes one ground-truth sample, so ``missing_steps()``
-  also counts the steps absent between the first and the last one received.
+* the subscription is reliable and keep-all (``qos.OBSERVER``);
+* every record's publication sequence number is checked (``missed()``), and so is its
+  step index: ``missing_steps()`` counts the steps without a record between the first
+  and the last one received, in real time and in lockstep alike.
 
-Who sent what (:mod:`robcutt_bringup.launch.publisher_check`): on a subscribed topic with an
-expected publisher node, a message from any other node is not used, and counted
-(``foreign_messages()``); ``check_graph()`` names each publisher of another node on
-every topic with an expected publisher once, subscribed or not, from the graph
-(``get_publishers_info_by_topic``). Lost messages are counted by
-:mod:`robcutt_bringup.launch.sequence_gaps`.
+Who sent what (:mod:`robcutt_bringup.launch.publisher_check`): ``check_graph()`` names
+each publisher of another node on every topic with an expected publisher once, from the
+graph; a record from another node than the vehicle is not used, and counted; the fin
+commands the vehicle's fin driver dropped come in the records, per publisher
+(``foreign_messages()``).
 """
 from __future__ import annotations
 
 import time
 
-from geometry_msgs.msg import WrenchStamped
-from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from robcutt_bringup.launch.publisher_check import ExpectedPublishers
 from robcutt_bringup.launch.sequence_gaps import SequenceGaps
-from robcutt_bringup.run.run_log import step_table
+from robcutt_bringup.launch.step_file import record_row, StepFile
 from robcutt_common import topics
-from robcutt_common.conversions import quaternion_to_yaw, stamp_to_ns
-from robcutt_common.fin import FinSetpoint
+from robcutt_common.conversions import stamp_to_ns
 from robcutt_guidance.helix_msg import helix_from_msg
-from robcutt_msgs.msg import FinCommand, GuidanceSetpoint, HelicalPath
+from robcutt_msgs.msg import HelicalPath, StepRecord
 from robcutt_ros import qos
 from robcutt_ros.message_source import SourcedSubscription
 
 
 MONITOR = 'bringup_monitor'     # the node name
-# the topics the summary's per-step table is made of: each one subscribed, keep-all,
-# every message checked for gaps and for its publisher
-SUMMARY_TOPICS = (topics.GROUND_TRUTH, topics.ODOMETRY, topics.SETPOINT, topics.WRENCH,
-                  topics.FIN_COMMAND)
-
-
-def _stamp(msg) -> int:
-    return stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec)
-
-
-def _odom_row(msg: Odometry) -> tuple:
-    p, q = msg.pose.pose.position, msg.pose.pose.orientation
-    lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
-    return (p.x, p.y, p.z, quaternion_to_yaw(q.x, q.y, q.z, q.w), lin.x, lin.y, lin.z, ang.z)
+# the topics the summary's per-step table is made of
+SUMMARY_TOPICS = (topics.STEP_RECORD,)
 
 
 class GraphMonitor(Node):
-    """The launcher's monitor: what the run observed on the graph.
+    """The launcher's monitor: the vehicle's records of the run.
 
     ``expected``: topic (relative) -> the node name (in this namespace) that alone should
-    publish on it.
+    publish on it; ``path``: the file the records go to.
     """
 
-    def __init__(self, expected: dict | None = None):
+    def __init__(self, expected: dict | None = None, path: str | None = None):
         super().__init__(MONITOR)
         self.publisher_check = ExpectedPublishers(self, expected or {})
-        self.truth: dict = {}
-        self.measured: dict = {}
-        self.setpoints: dict = {}
-        self.efforts: dict = {}
-        self.commands: dict = {}
+        self.steps = StepFile(path)
         self.helix_msg: HelicalPath | None = None
+        self.latest: StepRecord | None = None    # the newest record (progress, counts)
         self.reached_stamp: int | None = None
-        self.latest_setpoint: GuidanceSetpoint | None = None
-        self.first_truth: int | None = None     # stamps [ns] of the first and newest truth
+        self.first_truth: int | None = None      # stamps [ns] of the first and newest step
         self.last_truth: int | None = None
-        self.last_truth_wall = time.monotonic()  # when the newest truth stamp arrived
-        self.gaps: dict = {}                     # topic -> SequenceGaps
-        self._watched: list = []
-        handlers = {
-            topics.GROUND_TRUTH: (Odometry, self._on_truth),
-            topics.ODOMETRY: (Odometry,
-                              lambda m: self.measured.setdefault(_stamp(m), _odom_row(m))),
-            topics.SETPOINT: (GuidanceSetpoint, self._on_setpoint),
-            topics.WRENCH: (WrenchStamped, self._on_wrench),
-            topics.FIN_COMMAND: (FinCommand, self._on_command),
-        }
-        for topic in SUMMARY_TOPICS:
-            self._watch(handlers[topic][0], topic, handlers[topic][1])
-        self.create_subscription(HelicalPath, topics.HELICAL_PATH, self._on_helix, qos.LATCHED)
-
-    def _watch(self, msg_type, topic: str, handle) -> None:
-        gaps = self.gaps.setdefault(topic, SequenceGaps())
-        route = self.publisher_check.router(topic, handle)
+        self.last_truth_wall = time.monotonic()  # when the newest step arrived
+        self._first_step: int | None = None
+        self._last_step: int | None = None
+        self.received_steps = 0
+        self.gaps = {topics.STEP_RECORD: SequenceGaps()}
+        route = self.publisher_check.router(topics.STEP_RECORD, self._on_record)
 
         def on_message(msg, source) -> None:
-            gaps.add(source.sequence, source.gid)
+            self.gaps[topics.STEP_RECORD].add(source.sequence, source.gid)
             route(msg, source)
-        self._watched.append(SourcedSubscription(self, msg_type, topic, qos.OBSERVER,
-                                                 on_message))
+        self._watched = [SourcedSubscription(self, StepRecord, topics.STEP_RECORD,
+                                             qos.OBSERVER, on_message)]
+        self.create_subscription(HelicalPath, topics.HELICAL_PATH, self._on_helix, qos.LATCHED)
 
     def resolve_pending(self, final: bool = False) -> None:
         self.publisher_check.resolve_pending(final)
@@ -113,54 +79,64 @@ class GraphMonitor(Node):
         return self.publisher_check.check_graph()
 
     def foreign_publishers(self) -> dict:
-        return self.publisher_check.foreign_publishers()
+        out = self.publisher_check.foreign_publishers()
+        fin = self.resolve_topic_name(topics.FIN_COMMAND)
+        for path in self._dropped():
+            out[fin] = sorted(set(out.get(fin, [])) | {path})
+        return dict(sorted(out.items()))
 
     def foreign_messages(self) -> dict:
-        return self.publisher_check.foreign_messages()
+        """Return topic -> {'/ns/node': messages from that node, not used}.
+
+        On ``fin_command``: the commands the vehicle's fin driver dropped.
+        """
+        out = self.publisher_check.foreign_messages()
+        dropped = self._dropped()
+        if dropped:
+            out[self.resolve_topic_name(topics.FIN_COMMAND)] = dropped
+        return dict(sorted(out.items()))
+
+    def _dropped(self) -> dict:
+        m = self.latest
+        return {} if m is None else dict(zip(m.dropped_from, (int(n) for n in
+                                                              m.dropped_counts)))
 
     def destroy_node(self):
         for sub in self._watched:
             sub.destroy()
         self._watched = []
+        self.steps.close()
         return super().destroy_node()
 
-    def _on_truth(self, msg: Odometry) -> None:
-        stamp = _stamp(msg)
-        if stamp in self.truth:
-            return                     # the first pose, re-sent until the graph answers
-        self.truth[stamp] = _odom_row(msg)
-        if self.first_truth is None or stamp < self.first_truth:
-            self.first_truth = stamp
-        if self.last_truth is None or stamp > self.last_truth:
-            self.last_truth = stamp
+    def _on_record(self, msg: StepRecord) -> None:
+        stamp = stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec)
+        step = int(msg.step)
+        if self._last_step is not None and step <= self._last_step:
+            return                      # one writer, reliable: in order; never a repeat
+        self.steps.append(stamp, step, record_row(msg))
+        self.received_steps += 1
+        if self._first_step is None or step < self._first_step:
+            self._first_step, self.first_truth = step, stamp
+        if self._last_step is None or step > self._last_step:
+            self._last_step, self.last_truth = step, stamp
             self.last_truth_wall = time.monotonic()
-
-    def _on_helix(self, msg: HelicalPath) -> None:
-        self.helix_msg = msg
-
-    def _on_setpoint(self, msg: GuidanceSetpoint) -> None:
-        stamp = _stamp(msg)
-        self.setpoints.setdefault(stamp, (msg.heading, msg.depth, msg.surge_speed,
-                                          msg.path_error))
-        self.latest_setpoint = msg
+            self.latest = msg
         if msg.target_reached and self.reached_stamp is None:
             self.reached_stamp = stamp
 
-    def _on_wrench(self, msg: WrenchStamped) -> None:
-        w = msg.wrench
-        self.efforts.setdefault(_stamp(msg), (w.force.x, w.torque.z, w.force.z))
-
-    def _on_command(self, msg: FinCommand) -> None:
-        self.commands.setdefault(_stamp(msg), (
-            FinSetpoint(msg.freq_left, msg.freq_right, msg.amplitude, msg.phase,
-                        msg.deflection), msg.mode))
+    def _on_helix(self, msg: HelicalPath) -> None:
+        self.helix_msg = msg
 
     @property
     def helix(self):
         return None if self.helix_msg is None else helix_from_msg(self.helix_msg)
 
+    def has(self, stamp: int) -> bool:
+        """Return True once the record stamped ``stamp`` [ns] (or a later one) arrived."""
+        return self.last_truth is not None and self.last_truth >= stamp
+
     def sim_time(self) -> float:
-        """Seconds of ground truth received so far (first to newest stamp)."""
+        """Seconds of steps received so far (first to newest stamp)."""
         if self.first_truth is None:
             return 0.0
         return (self.last_truth - self.first_truth) * 1e-9
@@ -169,20 +145,17 @@ class GraphMonitor(Node):
         """Topic (relative name) -> messages its publishers sent that never arrived here."""
         return {topic: g.missed for topic, g in self.gaps.items() if g.missed}
 
-    def missing_steps(self, period: float, until_stamp: int | None = None) -> int:
-        """Count the lockstep steps the monitor missed.
+    def missing_steps(self, period: float | None = None, until_stamp: int | None = None) -> int:
+        """Count the steps without a record, from the first one received to the newest.
 
-        Steps from the first ground truth to the newest (or to ``until_stamp``, the step the run
-        ended at) whose ground truth never arrived, or whose tracked pose arrived without its fin
-        command; ``period`` [s] is the vehicle's.
+        (``period`` is not needed: every record carries its step index; ``until_stamp``:
+        the records after that stamp are not asked for.)
         """
-        if self.first_truth is None:
+        if self._first_step is None:
             return 0
-        last = self.last_truth if until_stamp is None else until_stamp
-        expected = round((last - self.first_truth) * 1e-9 / period) + 1
-        have = sum(1 for s in self.truth if s <= last)
-        unanswered = sum(1 for s in self.measured if s <= last and s not in self.commands)
-        return max(0, expected - have) + unanswered
+        rows = self.steps.count(until_stamp)
+        last = self.steps.last_step(until_stamp)
+        return max(0, last - self._first_step + 1 - rows)
 
     def received(self) -> int:
         """Messages received so far on the watched topics."""
@@ -195,7 +168,16 @@ class GraphMonitor(Node):
                 return False
         return True
 
-    def log(self, command_timeout: float, safe: FinSetpoint, until_stamp: int | None = None):
-        """Return the per-step table (``run_log.LOG_COLUMNS``) up to ``until_stamp``."""
-        return step_table(self.truth, self.measured, self.setpoints, self.efforts,
-                          self.commands, command_timeout, safe, until_stamp)
+    def deadlines(self) -> tuple:
+        """Return (steps, late steps, safe outputs from stale input): the run's totals."""
+        m = self.latest
+        return (0, 0, 0) if m is None else (int(m.steps), int(m.late_steps),
+                                            int(m.stale_safe_steps))
+
+    def log(self, command_timeout: float = 0.0, safe=None, until_stamp: int | None = None):
+        """Return the per-step table (``run_log.LOG_COLUMNS``) up to ``until_stamp``.
+
+        (``command_timeout`` and ``safe`` are not needed: the fin columns are what the
+        vehicle applied.)
+        """
+        return self.steps.table(until_stamp)

@@ -11,6 +11,7 @@ import os
 import sys
 
 from robcutt_bringup.launch.goal_client import parse_point
+from robcutt_bringup.launch.processes import realtime_refusal
 from robcutt_bringup.run import cli_options as cli
 from robcutt_bringup.run.run_options import prepare
 from robcutt_common.isolation import isolate_environment
@@ -40,10 +41,22 @@ def _add_graph_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f'ROS domain, 0-{cli.max_domain_id()} (the RTPS port formula); '
                         'default: claim a free one in 1-100')
     parser.add_argument('--quiet', action='store_true', help='no progress lines')
+    parser.add_argument('--realtime-priority', type=_fifo_priority, metavar='N',
+                        help='run the control chain (the seven nodes, or the container) '
+                        'under SCHED_FIFO priority N, 1-99 (needs CAP_SYS_NICE or an '
+                        'RLIMIT_RTPRIO >= N; checked before any node starts); the recorder '
+                        "and the launcher's monitor always run niced")
     parser.add_argument('--profile', metavar='DIR',
                         help='cProfile every process of the run (the launcher, each node '
                         'or the container, the recorder) into DIR/<name>.prof, written when '
                         'it stops; off by default (it slows the run)')
+
+
+def _fifo_priority(text: str) -> int:
+    value = cli.non_negative_int(text)
+    if not 1 <= value <= 99:
+        raise argparse.ArgumentTypeError(f'{text}: must be in [1, 99]')
+    return value
 
 
 def _add_supervision_arguments(parser: argparse.ArgumentParser) -> None:
@@ -116,6 +129,10 @@ def check(args: argparse.Namespace) -> tuple:
                                   peers=args.peer, whole_subnet=args.whole_subnet)
     except ValueError as exc:
         raise ValueError(f'--peer: {exc}') from None
+    if args.realtime_priority is not None:
+        refusal = realtime_refusal(args.realtime_priority)
+        if refusal is not None:
+            raise ValueError(f'--realtime-priority {args.realtime_priority}: {refusal}')
     if args.profile:        # every node's run_session (and the container) honours it
         env[PROFILE_ENV] = os.path.abspath(args.profile)
     return scenario, env

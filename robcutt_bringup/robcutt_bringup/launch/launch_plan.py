@@ -20,7 +20,7 @@ import tempfile
 from robcutt_bringup.graph_nodes import LOCKSTEP_TIME, NODES, SIM_TIME, STAMPS
 from robcutt_bringup.launch import compose
 from robcutt_bringup.launch.graph_monitor import MONITOR, SUMMARY_TOPICS
-from robcutt_bringup.launch.processes import NodeProcess
+from robcutt_bringup.launch.processes import NodeProcess, OBSERVER_NICE
 from robcutt_common import topics
 from robcutt_guidance.helix import PathGeneratorParams
 from robcutt_guidance.mission import LandingRule
@@ -34,7 +34,7 @@ EXPECTED_PUBLISHERS = {
     topics.APPLIED_WRENCH: 'vehicle', topics.SETPOINT: 'guidance',
     topics.SURGE_EFFORT: 'surge_controller', topics.HEADING_EFFORT: 'heading_controller',
     topics.DEPTH_EFFORT: 'depth_controller', topics.WRENCH: 'fin_allocation',
-    topics.FIN_COMMAND: 'fin_allocation',
+    topics.FIN_COMMAND: 'fin_allocation', topics.STEP_RECORD: 'vehicle',
 }
 
 
@@ -54,8 +54,9 @@ def write_params(run_dir: str, scenario, node: str, extra: dict) -> str:
 def waited_subscribers(args, composed: bool = False) -> str:
     """Return the nodes the vehicle waits for before its first step.
 
-    That is ``node.wait_for_subscribers``: the monitor on the vehicle's outputs it
-    takes (those of ``graph_monitor.SUMMARY_TOPICS``), the recorder on every output; the
+    That is ``node.wait_for_subscribers``: the monitor on the vehicle's output it
+    takes (``graph_monitor.SUMMARY_TOPICS``: the step record), the recorder on every
+    output; the
     markers node, in its own process, on the pose it draws (a short lockstep run is over
     before late discovery ends). ``composed``: the container's ``--wait-for-subscribers``,
     node names only.
@@ -70,7 +71,7 @@ def waited_subscribers(args, composed: bool = False) -> str:
 
 def _vehicle_settings(args, scenario, seed: int) -> dict:
     settings = dict(scenario.parameters['vehicle'].get('node', {}))
-    settings.update({'seed': seed, 'clock_mode': args.clock})
+    settings.update({'seed': seed, 'clock_mode': args.clock, 'step_record': True})
     if args.clock == 'lockstep':
         # the run ends in the graph: no step after the target or the time limit
         settings.update({'stop_at_target': True,
@@ -119,7 +120,7 @@ def _recorder_process(args, run_dir: str) -> NodeProcess:
                 '-p', 'discovery_period:=0.1',
                 '-p', f'use_sim_time:={str(lockstep).lower()}']
     return NodeProcess('recorder', 'robcutt_bringup', 'recorder', ros_args,
-                       os.path.join(run_dir, 'recorder.log'))
+                       os.path.join(run_dir, 'recorder.log'), nice=OBSERVER_NICE)
 
 
 def make_processes(args, scenario, seed: int, run_dir: str) -> tuple:
@@ -136,7 +137,8 @@ def make_processes(args, scenario, seed: int, run_dir: str) -> tuple:
         params = write_params(run_dir, scenario, name, extra)
         nodes.append(NodeProcess(name, package, exe,
                                  _node_ros_args(args.namespace, name, params),
-                                 os.path.join(run_dir, f'{name}.log')))
+                                 os.path.join(run_dir, f'{name}.log'),
+                                 fifo_priority=getattr(args, 'realtime_priority', None)))
     if args.markers:
         nodes.insert(len(nodes) - 1, _markers_process(args, scenario, run_dir))
     recorder = _recorder_process(args, run_dir) if args.record else None
@@ -155,7 +157,8 @@ def prepare_run(args, scenario, seed: int) -> tuple:
     nodes, recorder = make_processes(args, scenario, seed, run_dir)
     if args.compose:
         composed = [p for p in nodes if p.name in compose.COMPONENTS]
-        nodes = [p for p in nodes if p.name not in compose.COMPONENTS] + [
-            compose.container_process(composed, args.namespace, run_dir,
-                                      waited_subscribers(args, composed=True))]
+        container = compose.container_process(composed, args.namespace, run_dir,
+                                              waited_subscribers(args, composed=True))
+        container.fifo_priority = getattr(args, 'realtime_priority', None)
+        nodes = [p for p in nodes if p.name not in compose.COMPONENTS] + [container]
     return run_dir, nodes, recorder

@@ -4,6 +4,12 @@ Each node runs as its own OS process, started exactly as ``ros2 run <pkg> <exe>`
 would: the executable ``<prefix>/lib/<pkg>/<exe>`` of the package's ament prefix.
 Children get their own process group, so a Ctrl-C in the terminal reaches only the
 launcher, which then stops them in order.
+
+Priorities: the observers (the recorder, and the launcher's own monitor thread,
+:func:`lower_thread_priority`) run ``OBSERVER_NICE`` steps nicer than the control chain,
+so load delays them and not the loop; ``bringup --realtime-priority N`` starts the
+control chain under ``SCHED_FIFO`` priority N, once :func:`realtime_refusal` found that
+this user may.
 """
 from __future__ import annotations
 
@@ -12,6 +18,8 @@ import dataclasses
 import os
 import signal
 import subprocess
+import sys
+import threading
 import time
 
 from ament_index_python.packages import get_package_prefix
@@ -25,6 +33,40 @@ def _terminate_with_parent() -> None:
     """
     libc = ctypes.CDLL('libc.so.6', use_errno=True)
     libc.prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG = 1
+
+
+OBSERVER_NICE = 10   # nice increment of the recorder and of the launcher's monitor thread
+
+
+def lower_thread_priority(increment: int = OBSERVER_NICE) -> int:
+    """Make the calling thread ``increment`` nicer (Linux: nice is per thread); its new nice.
+
+    Threads and processes it starts afterwards inherit it: start processes from another
+    thread (``Supervisor`` does).
+    """
+    tid = threading.get_native_id()
+    value = min(19, os.getpriority(os.PRIO_PROCESS, tid) + increment)
+    os.setpriority(os.PRIO_PROCESS, tid, value)
+    return value
+
+
+def realtime_refusal(priority: int, user=None) -> str | None:
+    """Why this user may not run a process under SCHED_FIFO ``priority``; None if it may.
+
+    Tried in a short-lived child (``user``: run it as that user, for tests), so nothing
+    here changes.
+    """
+    code = (f'import os; os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param({priority}))')
+    try:
+        out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                             timeout=30, user=user)
+    except (OSError, subprocess.SubprocessError) as exc:
+        return f'cannot test it ({exc})'
+    if out.returncode == 0:
+        return None
+    reason = (out.stderr.strip().splitlines() or ['refused'])[-1].split(': ', 1)[-1]
+    return (f'{reason}: real-time scheduling needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at '
+            f'least {priority} (ulimit -r; /etc/security/limits.conf rtprio)')
 
 
 def executable_path(package: str, executable: str) -> str:
@@ -46,6 +88,16 @@ class NodeProcess:
     stopping: bool = False
     stop_time: float | None = None   # time.monotonic() when it was seen to have exited
     arguments: list = dataclasses.field(default_factory=list)   # before --ros-args
+    nice: int = 0                    # nice increment (the recorder: OBSERVER_NICE)
+    fifo_priority: int | None = None   # SCHED_FIFO priority (--realtime-priority)
+
+    def _prepare_child(self) -> None:
+        """Run in the child before exec: die with the launcher, then the priority."""
+        _terminate_with_parent()
+        if self.nice:
+            os.nice(self.nice)
+        if self.fifo_priority is not None:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(self.fifo_priority))
 
     def start(self, env: dict) -> None:
         cmd = [executable_path(self.package, self.executable), *self.arguments, '--ros-args',
@@ -53,7 +105,7 @@ class NodeProcess:
         log = open(self.log_path, 'a')   # a restart appends to the same log
         self.process = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT,
                                         stdin=subprocess.DEVNULL, start_new_session=True,
-                                        preexec_fn=_terminate_with_parent)
+                                        preexec_fn=self._prepare_child)
         log.close()
 
     def poll(self):

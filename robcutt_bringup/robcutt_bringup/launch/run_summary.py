@@ -2,7 +2,8 @@
 
 From the monitor's per-step table (graph_monitor) the same summary object as
 ``simulate --json`` (run_log), plus what only a graph run has: the clock, the outcome,
-the messages the monitor missed and those of unexpected publishers. Then the
+the deadlines (late steps, safe outputs from stale input: ``robcutt_sim.deadlines``),
+the records the monitor missed and the messages of unexpected publishers. Then the
 warnings, the printed summary, the trajectory CSV and the exit code.
 """
 from __future__ import annotations
@@ -17,13 +18,14 @@ from robcutt_bringup.run.trajectory import trajectory_columns, write_csv
 from robcutt_common import topics
 from robcutt_common.fin import FinSetpoint
 from robcutt_guidance.helix import HelixResult
+from robcutt_sim.deadlines import deadline_summary
 
 
 def summarize(monitor, scenario, seed: int, wall: float, clock: str, outcome: str):
     """Return (summary, per-step log) of the run, or (None, None) without data (said why)."""
     monitor.resolve_pending(final=True)
     helix = monitor.helix
-    if helix is None or not monitor.truth:
+    if helix is None or not monitor.steps.rows:
         print(f'bringup: no data to summarise ({outcome})', file=sys.stderr)
         return None, None
     vehicle = scenario.algorithm_parameters('vehicle')
@@ -43,9 +45,8 @@ def summarize(monitor, scenario, seed: int, wall: float, clock: str, outcome: st
     # fin_command they are the commands the vehicle's fin driver dropped
     summary['foreign_messages'] = monitor.foreign_messages()
     summary['foreign_publishers'] = monitor.foreign_publishers()
-    if clock == 'lockstep':
-        summary['missing_steps'] = monitor.missing_steps(vehicle['period'],
-                                                         monitor.reached_stamp)
+    summary['missing_steps'] = monitor.missing_steps(vehicle['period'], monitor.reached_stamp)
+    summary['deadlines'] = deadline_summary(*monitor.deadlines(), vehicle['period'])
     return summary, log
 
 
@@ -57,7 +58,7 @@ def warn_missing(summary: dict) -> bool:
         return False
     parts = [f'{topic}: {n}' for topic, n in sorted(missed.items())]
     if steps:
-        parts.append(f'{steps} steps without ground truth')
+        parts.append(f'{steps} steps without a record')
     print(f'bringup: WARNING: the monitor missed {sum(missed.values())} messages '
           f'({", ".join(parts)}); the summary and the trajectory lack them',
           file=sys.stderr, flush=True)

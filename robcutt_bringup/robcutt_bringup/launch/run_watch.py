@@ -1,6 +1,6 @@
 """What the launcher watches while a run goes: its end, its progress, intruders.
 
-The graph's messages themselves are the monitor node's (graph_monitor.GraphMonitor);
+The vehicle's step records are the monitor node's (graph_monitor.GraphMonitor);
 this decides from them when the run is over ('target reached', 'time limit', or no new
 step in lockstep for STALL_TIMEOUT s), prints a progress line every PROGRESS_PERIOD s,
 names unexpected publishers, and takes what is still queued before the stop
@@ -44,32 +44,22 @@ def drain(executor, monitor, quiet: float, limit: float, until=lambda: True,
 
 def await_command(executor, monitor, stamp: int, lockstep: bool,
                   period: float | None = None) -> None:
-    """Let the fin command of the last step reach the monitor, before the stop.
+    """Let the records up to the last step reach the monitor, before the stop.
 
-    So the summary's last row holds it (as the in-process run's does). A dropped pose
-    has none.
+    A record carries the fin command the vehicle applied at its step, so in real time
+    the record that ended the run is complete: nothing to wait for.
 
     In lockstep the vehicle holds after that step, so everything is already sent, but
-    a monitor that fell behind may still have much of it queued (each subscription
-    gives one message per spin), or not yet have it: a reliable reader that was
-    starved (stopped, or a full transport buffer) delivers nothing after a lost sample
-    until the writer repairs it, one heartbeat later, and the other topics go quiet
-    meanwhile. So wait until that step's ground truth is there, no step up to it lacks
-    its ground truth or (for a tracked pose) its fin command (``missing_steps``, with
-    the vehicle's ``period`` [s]), and no message came for ``QUIET`` s; at most 60 s.
-    In real time the graph goes on: wait for the command at most 1 s.
+    a monitor that fell behind may still have much of it queued, or not yet have it: a
+    reliable reader that was starved (stopped, or a full transport buffer) delivers
+    nothing after a lost sample until the writer repairs it, one heartbeat later. So
+    wait until that step's record is there, no step up to it lacks its record
+    (``missing_steps``) and no message came for ``QUIET`` s; at most 60 s.
     """
-    start = time.monotonic()
     if lockstep:
         def complete() -> bool:
-            return stamp in monitor.truth and (
-                period is None or monitor.missing_steps(period, stamp) == 0)
+            return monitor.has(stamp) and monitor.missing_steps(period, stamp) == 0
         drain(executor, monitor, QUIET, 60.0, until=complete)
-        return
-    while stamp not in monitor.commands and time.monotonic() - start < 1.0:
-        if stamp not in monitor.measured and time.monotonic() - start > 0.3:
-            return                        # the pose of that step was dropped
-        stop_checked_spin(executor, 0.01)
 
 
 def report_foreign(monitor) -> None:
@@ -119,8 +109,11 @@ class RunWatch:
             report_foreign(self.monitor)
         if time.monotonic() - self.last_progress >= PROGRESS_PERIOD:
             self.last_progress = time.monotonic()
-            sp, m = self.monitor.latest_setpoint, self.monitor
-            if sp is not None:
-                self.say(f'  t = {m.sim_time():6.1f} s  helix {100 * sp.progress:5.1f}% '
-                         f'done  error {sp.path_error:.3f} m  distance to target '
-                         f'{sp.distance_to_target:.3f} m')
+            m = self.monitor
+            r = m.latest
+            if r is not None:
+                steps, late, stale = m.deadlines()
+                self.say(f'  t = {m.sim_time():6.1f} s  helix {100 * r.progress:5.1f}% '
+                         f'done  error {r.setpoint[3]:.3f} m  distance to target '
+                         f'{r.distance_to_target:.3f} m  late steps {late}/{steps}, '
+                         f'stale safe outputs {stale}')

@@ -7,6 +7,7 @@ start in is :mod:`robcutt_bringup.launch.start_order`'s.
 """
 from __future__ import annotations
 
+import concurrent.futures
 import json
 import os
 import signal
@@ -14,13 +15,13 @@ import sys
 import time
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
 from robcutt_bringup.launch.goal_client import GoalClient
 from robcutt_bringup.launch.graph_monitor import GraphMonitor
 from robcutt_bringup.launch.lifecycle_driver import LifecycleDriver
 from robcutt_bringup.launch.processes import stop_all
+from robcutt_ros.node_main import make_executor
 
 STOP_TIMEOUT = 1.5        # [s] per shutdown group before SIGKILL
 STOP_GRACE = 0.3          # [s] at most between the vehicle's SIGINT and the chain's
@@ -68,7 +69,8 @@ class GraphSession:
     and goal clients.
     """
 
-    def __init__(self, namespace: str, expected: dict, names: list, goal: bool):
+    def __init__(self, namespace: str, expected: dict, names: list, goal: bool,
+                 steps_path: str | None = None):
         STOP.signum = None
         # The handler stays installed until close(): a second Ctrl-C while stopping
         # must not raise in the middle of the stop or the summary.
@@ -77,8 +79,8 @@ class GraphSession:
         # bag); rclpy's own handler would shut the context down under it.
         rclpy.init(args=['--ros-args', '-r', f'__ns:=/{namespace}'],
                    signal_handler_options=SignalHandlerOptions.NO)
-        self.monitor = GraphMonitor(expected)
-        self.executor = SingleThreadedExecutor()
+        self.monitor = GraphMonitor(expected, steps_path)
+        self.executor = make_executor()     # $ROBCUTT_EXECUTOR, as the nodes
         self.executor.add_node(self.monitor)
         self.goal_client = GoalClient(self.monitor, spin=spin) if goal else None
         self.lifecycle = LifecycleDriver(self.monitor, names, spin=spin)
@@ -104,9 +106,16 @@ class Supervisor:
         self.on_node_exit, self.max_restarts = on_node_exit, max_restarts
         self.started: list = []
         self.restarts = 0
+        # processes are started from this thread, made now: the launcher's own thread
+        # then runs nicer (lower_thread_priority) and the nodes do not inherit that
+        self._spawner = concurrent.futures.ThreadPoolExecutor(1, 'bringup-spawner')
+        self._spawner.submit(lambda: None).result()
+
+    def _start(self, process) -> None:
+        self._spawner.submit(process.start, self.env).result()
 
     def start(self, process, write_pids: bool = True) -> None:
-        process.start(self.env)
+        self._start(process)
         self.started.append(process)
         if write_pids:
             self.write_pids()
@@ -140,7 +149,7 @@ class Supervisor:
             self.restarts += 1
             print(f'bringup: node {p.name} exited with code {code}; restarting it '
                   f'({self.restarts}/{self.max_restarts})', file=sys.stderr, flush=True)
-            p.start(self.env)
+            self._start(p)
             self.write_pids()
             bring_up_again(p)
         return None
@@ -159,6 +168,7 @@ class Supervisor:
         t_stop = time.monotonic()
         codes = stop_all([vehicle, rest], STOP_TIMEOUT, STOP_GRACE,
                          {'recorder': RECORDER_STOP_TIMEOUT})
+        self._spawner.shutdown(wait=False)
         stopped = [p for p in self.started if p.stop_time is not None]
         self.say('bringup: stopped ' + ', '.join(f'{p.name} {p.stop_time - t_stop:.2f} s'
                                                  for p in stopped))

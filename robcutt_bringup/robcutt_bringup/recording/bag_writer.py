@@ -9,9 +9,15 @@ Layout (what ``ros2 bag record -s mcap`` makes, and rosbags / mcap readers expec
                            YAML sequence of QoS maps; the same BagMetadata is the file's
                            'rosbag2' metadata record, key serialized_metadata)
 
+Batched writes: :meth:`BagWriter.write` only queues the bytes; they go into the MCAP
+writer in batches, once ``chunk_size`` bytes are queued and at every :meth:`BagWriter.flush`
+(the recorder calls it every ``flush_period``), which also closes the chunk in progress
+(zstd-compressed by default: the choice is measured in ``doc/bags.md``).
+``metadata.yaml`` is rewritten when a topic is added and at the close, not at every
+flush (it was an fsync'd YAML dump twice a second).
+
 Crash safety (chunked approach): messages go into MCAP chunks of at most
-``chunk_size`` bytes; :meth:`BagWriter.flush` (the recorder calls it every
-``flush_period``) closes the chunk in progress early. The file is written without a
+``chunk_size`` bytes, and a flush closes the chunk in progress early. The file is written without a
 user-space buffer, so a finished chunk is in the kernel as soon as it is written and
 survives a SIGKILL of the process. A killed writer leaves a file without summary and
 footer whose complete chunks hold everything up to the last chunk boundary;
@@ -257,6 +263,8 @@ class BagWriter:
         self._writer = None
         self._start_ns = None
         self._end_ns = None
+        self._queued: list = []         # (channel id, log time, data, publish time, sequence)
+        self._queued_bytes = 0
         self.closed = False
 
     # --- life cycle -------------------------------------------------------------------
@@ -286,6 +294,7 @@ class BagWriter:
             if self.closed or self._writer is None:
                 self.closed = True
                 return
+            self._write_queued()
             meta = self.metadata()
             # rosbag2's mcap plugin stores the bag information in the file too, so that
             # `ros2 bag info file.mcap` works without metadata.yaml
@@ -349,21 +358,31 @@ class BagWriter:
             if record is None:
                 raise KeyError(f'topic {topic!r}: not registered with add_topic()')
             record.message_count += 1
-            self._writer.add_message(record.channel_id, log_time_ns, bytes(data),
-                                     publish_time_ns, sequence=record.message_count)
-            self._start_ns = log_time_ns if self._start_ns is None else min(self._start_ns,
-                                                                            log_time_ns)
-            self._end_ns = log_time_ns if self._end_ns is None else max(self._end_ns,
-                                                                        log_time_ns)
+            data = bytes(data)
+            self._queued.append((record.channel_id, log_time_ns, data, publish_time_ns,
+                                 record.message_count))
+            self._queued_bytes += len(data)
+            if self._start_ns is None or log_time_ns < self._start_ns:
+                self._start_ns = log_time_ns
+            if self._end_ns is None or log_time_ns > self._end_ns:
+                self._end_ns = log_time_ns
+            if self._queued_bytes >= self._chunk_size:
+                self._write_queued()
+
+    def _write_queued(self) -> None:
+        """Hand the queued messages to the MCAP writer (under the lock)."""
+        add = self._writer.add_message
+        for channel_id, log_time, data, publish_time, sequence in self._queued:
+            add(channel_id, log_time, data, publish_time, sequence=sequence)
+        self._queued, self._queued_bytes = [], 0
 
     def flush(self) -> None:
-        """Close the chunk in progress (it reaches the kernel) and refresh metadata.yaml."""
+        """Write what is queued and close the chunk in progress (it reaches the kernel)."""
         with self._lock:
             if self._writer is None:
                 return
+            self._write_queued()
             self._writer.flush()
-            meta = self.metadata()
-        write_metadata(self.path, meta)
 
     # --- queries ----------------------------------------------------------------------
     @property

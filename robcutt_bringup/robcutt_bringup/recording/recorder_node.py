@@ -3,14 +3,16 @@
 Like ``ros2 bag record`` (which this workspace does not have):
 
 * topics are discovered every ``discovery_period`` s (``get_topic_names_and_types``):
-  by default every topic in the node's namespace (all topics for ``/``) except
-  ``/rosout``, ``/parameter_events`` and hidden topics; or exactly the ``topics`` list;
+  by default every topic in the node's namespace (all topics for ``/``) and the global
+  ``/rosout`` and ``/diagnostics`` (the nodes' logs and health), except
+  ``/parameter_events`` and hidden topics; or exactly the ``topics`` list;
 * a topic is subscribed once it has a publisher, with a QoS adapted to the publishers'
   (rosbag2's rule: reliable if every publisher is reliable, transient local if every
   publisher is, so a latched helical path is still received), keep-last
   ``queue_depth`` deep so a burst loses nothing;
-* subscriptions are raw: the CDR bytes are written as received, with the type hash
-  the publisher announces (RIHS01, as ``ros2 bag record`` stores it).
+* subscriptions are raw (``message_source.SourcedSubscription``, on either executor):
+  the CDR bytes are written as received, with the type hash the publisher announces
+  (RIHS01, as ``ros2 bag record`` stores it), in batches (:class:`.bag_writer.BagWriter`).
 
 Time stamps, as ``ros2 bag record`` (with ``--use-sim-time`` when ``use_sim_time`` is
 true):
@@ -50,7 +52,6 @@ import time
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -58,9 +59,11 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 from robcutt_bringup.recording import msgdef
 from robcutt_bringup.recording.bag_writer import BagWriter, DEFAULT_CHUNK_SIZE
 from robcutt_bringup.recording.sim_stamps import SimClockStamper
+from robcutt_ros.message_source import SourcedSubscription
 from robcutt_ros.node_main import command_line, dump_stacks_on_sigusr1, run_session
 
-EXCLUDED_BY_DEFAULT = ('/rosout', '/parameter_events')
+EXCLUDED_BY_DEFAULT = ('/parameter_events',)
+GLOBAL_BY_DEFAULT = ('/rosout', '/diagnostics')   # recorded without a topic list too
 CLOCK_TOPIC = '/clock'
 CLOCK_TYPE = 'rosgraph_msgs/msg/Clock'
 # the QoS of the /clock subscription made before any publisher exists (the vehicle's)
@@ -201,6 +204,8 @@ class Recorder(Node):
             return topic in self._explicit
         if topic in EXCLUDED_BY_DEFAULT:
             return False
+        if topic in GLOBAL_BY_DEFAULT:
+            return True
         if not self.params.include_hidden and topic_or_service_is_hidden(topic):
             return False
         ns = self.get_namespace()
@@ -238,12 +243,12 @@ class Recorder(Node):
             self._skip(topic, str(exc))
             return
 
-        def on_message(data: bytes, info: dict) -> None:
-            self._record(topic, data, info)
+        def on_message(data: bytes, source) -> None:
+            self._record(topic, data, source)
 
         qos = adapted_qos(profiles, self.params.queue_depth)
-        self._subscriptions_by_topic[topic] = self.create_subscription(
-            msg_class, topic, on_message, qos, raw=True)
+        self._subscriptions_by_topic[topic] = SourcedSubscription(
+            self, msg_class, topic, qos, on_message, raw=True)
         self.get_logger().info(
             f'recording {topic} [{type_name}], {qos.reliability.name.lower()}, '
             f'{qos.durability.name.lower()}')
@@ -261,7 +266,7 @@ class Recorder(Node):
         self._clock_checked = True
         if all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers):
             return
-        self.destroy_subscription(self._subscriptions_by_topic.pop(CLOCK_TOPIC))
+        self._subscriptions_by_topic.pop(CLOCK_TOPIC).destroy()
         self._subscribe_clock(ReliabilityPolicy.BEST_EFFORT)
         self.get_logger().info(f'{CLOCK_TOPIC} has a best-effort publisher: subscribed '
                                'best effort')
@@ -272,7 +277,7 @@ class Recorder(Node):
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=self.params.queue_depth,
                          reliability=reliability, durability=DurabilityPolicy.VOLATILE)
 
-        def on_clock(data: bytes, info: dict) -> None:
+        def on_clock(data: bytes, info) -> None:
             if CLOCK_TOPIC not in self.bag.topics:
                 publishers = self.get_publishers_info_by_topic(CLOCK_TOPIC)
                 self.bag.add_topic(CLOCK_TOPIC, CLOCK_TYPE,
@@ -280,15 +285,16 @@ class Recorder(Node):
                                    announced_hash(publishers))
             self._record(CLOCK_TOPIC, data, info)
 
-        self._subscriptions_by_topic[CLOCK_TOPIC] = self.create_subscription(
-            ClockMsg, CLOCK_TOPIC, on_clock, qos, raw=True)
+        self._subscriptions_by_topic[CLOCK_TOPIC] = SourcedSubscription(
+            self, ClockMsg, CLOCK_TOPIC, qos, on_clock, raw=True)
 
-    def _record(self, topic: str, data: bytes, info: dict) -> None:
+    def _record(self, topic: str, data: bytes, info) -> None:
+        """Write one message; ``info``: its ``message_source.Source`` (the timestamps)."""
         if not self.sim_time:
             now = self.get_clock().now().nanoseconds
-            self.bag.write(topic, data, now, info.get('source_timestamp') or now)
+            self.bag.write(topic, data, now, info.source_timestamp or now)
             return
-        received = int(info.get('received_timestamp') or 0)
+        received = int(info.received_timestamp or 0)
         if topic == CLOCK_TOPIC:
             stamp = clock_ns(data)
             self.bag.write(topic, data, stamp, stamp)
@@ -324,7 +330,7 @@ class Recorder(Node):
         for timer in (self._discovery_timer, self._flush_timer):
             self.destroy_timer(timer)
         for sub in self._subscriptions_by_topic.values():
-            self.destroy_subscription(sub)
+            sub.destroy()
         if self.sim_time and self._stamper.held and not self._stamper.started:
             self.get_logger().warning(f'{self._stamper.held} messages arrived but /clock '
                                       'never did: written with time 0')
@@ -368,7 +374,7 @@ def main(args=None) -> int:
     try:        # the session destroys the node, which closes the bag
         # no stop deadline: the bag is finished whatever the drain takes (the launcher
         # bounds it with RECORDER_STOP_TIMEOUT)
-        return run_session('recorder', Recorder, spin, executor_factory=SingleThreadedExecutor,
+        return run_session('recorder', Recorder, spin,
                            usage_errors=(FileExistsError, ValueError), stop_deadline=None)
     finally:
         for sig, handler in previous.items():

@@ -1,10 +1,11 @@
 """The per-step log of a run and its summary, shared by every way of running.
 
-The in-process loop (``closed_loop.run``) and the graph's monitor
-(``graph_monitor.GraphMonitor.log``) both fill one table of ``LOG_COLUMNS``, one row
-per control step (before the vehicle steps); ``log_metrics`` turns either into the
-same metrics, ``summary_object`` into the JSON summary of ``simulate --json`` and
-``bringup --json``, and ``format_summary`` into its plain-text form.
+The in-process loop (``closed_loop.run``) and the graph's vehicle (one
+robcutt_msgs/StepRecord per step, read back by ``graph_monitor.GraphMonitor.log``) both
+fill one table of ``LOG_COLUMNS``, one row per control step (before the vehicle
+steps); ``log_metrics`` turns either into the same metrics, ``summary_object`` into
+the JSON summary of ``simulate --json`` and ``bringup --json``, and ``format_summary``
+into its plain-text form.
 
 ROS-free.
 """
@@ -13,12 +14,9 @@ from __future__ import annotations
 import numpy as np
 
 from robcutt_bringup.analysis.metrics import fin_limits_of, summarize
-from robcutt_common.conversions import ns_to_seconds
-from robcutt_common.fin import FinSetpoint
 from robcutt_common.spec import from_mapping
 from robcutt_guidance.helix import HelixResult
 from robcutt_sim.vehicle import VehicleParams
-from robcutt_sim.watchdog import select_command
 
 # Columns of a run's log, one row per control step (before the vehicle steps).
 LOG_COLUMNS = (
@@ -30,43 +28,6 @@ LOG_COLUMNS = (
     'fin_left_hz', 'fin_right_hz', 'amplitude', 'phase', 'deflection',  # fin command
 )
 COL = {name: i for i, name in enumerate(LOG_COLUMNS)}
-
-
-def step_table(truth: dict, measured: dict, setpoints: dict, efforts: dict, commands: dict,
-               command_timeout: float, safe: FinSetpoint,
-               until_stamp: int | None = None) -> np.ndarray:
-    """Return the per-step table of a graph run, from its messages keyed by stamp [ns].
-
-    One row per ground-truth stamp up to ``until_stamp``, times from the first one;
-    ``truth``/``measured``: the 8 state values, ``setpoints``: (psi_d, z_d, u_d, error),
-    ``efforts``: (tau_u, tau_r, tau_w), ``commands``: (FinSetpoint, mode). A step
-    without a setpoint or efforts holds the last ones; the fin columns are what the
-    vehicle's fin driver applies (its watchdog: ``command_timeout`` [s], then ``safe``).
-    """
-    stamps = sorted(s for s in truth if until_stamp is None or s <= until_stamp)
-    table = np.full((len(stamps), len(LOG_COLUMNS)), np.nan)
-    if not stamps:
-        return table
-    t0 = stamps[0]
-    effort = (0.0, 0.0, 0.0)
-    command, command_stamp = None, None
-    setpoint = None
-    for row, stamp in zip(table, stamps):
-        row[COL['t']] = ns_to_seconds(stamp - t0)
-        row[COL['x']:COL['r'] + 1] = truth[stamp]
-        if stamp in measured:
-            row[COL['x_meas']:COL['r_meas'] + 1] = measured[stamp]
-        setpoint = setpoints.get(stamp, setpoint)
-        if setpoint is not None:
-            row[COL['psi_d']:COL['guidance_error'] + 1] = setpoint
-        effort = efforts.get(stamp, effort)
-        row[COL['tau_u']:COL['tau_w'] + 1] = effort
-        if stamp in commands:
-            command, command_stamp = commands[stamp][0], ns_to_seconds(stamp - t0)
-        applied, _ = select_command(command, command_stamp, row[COL['t']],
-                                    command_timeout, safe)
-        row[COL['fin_left_hz']:COL['deflection'] + 1] = applied.as_tuple()
-    return table
 
 
 def log_metrics(helix, log: np.ndarray, reached: bool, scenario) -> dict:
@@ -139,6 +100,11 @@ def format_summary(summary: dict) -> str:
     act = (summary.get('fin_activity') or {}).get('after_landing')
     if act:
         lines.insert(-1, _fin_activity_line(act))
+    d = summary.get('deadlines')
+    if d:
+        lines.insert(-1, f"  deadlines: {d['late_steps']} late steps of {d['steps']} "
+                     f"({100.0 * d['late_fraction']:.2f}%), {d['stale_safe_outputs']} safe "
+                     'outputs from stale input')
     if outcome == 'interrupted':
         lines.append('  interrupted: the run was stopped before its end; the figures cover '
                      'the simulated time above only')

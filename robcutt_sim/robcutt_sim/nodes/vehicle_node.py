@@ -33,6 +33,12 @@ timer) is logged as an error, and while it is there ``node.on_foreign_publisher`
 what the fins do: ``safe`` (default) applies the safe command, ``ignore`` goes on with
 the allocation's commands.
 
+``step_record`` (``node.step_record``, off by default; bringup turns it on): one
+robcutt_msgs/StepRecord per step, the row of the run's log with the fin command applied
+and the deadline counts (:mod:`robcutt_sim.nodes.step_record`, :mod:`robcutt_sim.deadlines`);
+the vehicle then also takes the guidance setpoint and the allocation's ``wrench`` of each
+pose, and in lockstep waits for them as for the fin command.
+
 ``applied_wrench`` (the fin forces and moment of each step, simulation only) is for
 diagnostics: it is published only while somebody subscribes (a recorder, ``ros2 topic
 echo``), at every ``node.applied_wrench_decimation``-th step; nothing in the chain reads it.
@@ -65,8 +71,10 @@ from robcutt_msgs.msg import FinCommand, GuidanceSetpoint
 from robcutt_ros import qos
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.message_source import node_path, PublisherGuard, resolve_node
-from robcutt_ros.node_main import arm_stop_deadline, run_node
+from robcutt_ros.node_main import arm_stop_deadline, run_node, wait_for_acks
 from robcutt_ros.ros_params import log_summary, ParameterBinding
+from robcutt_sim.deadlines import applied_reason, OUTSIDE_WORK_VOLUME
+from robcutt_sim.nodes.step_record import StepRecorder
 from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
 from robcutt_sim.watchdog import select_command
 from rosgraph_msgs.msg import Clock
@@ -110,6 +118,9 @@ class VehicleNodeSettings:
     applied_wrench_decimation: int = param(1, 'publish applied_wrench (diagnostics only) at '
                                            'every n-th step, and only while somebody '
                                            'subscribes (1 = every step)', 'steps', min=1)
+    step_record: bool = param(False, 'publish step_record, one per step (the run log row '
+                              'and the deadline counts); takes guidance/setpoint and wrench '
+                              'too, and lockstep waits for them')
 
     def __post_init__(self):
         validate(self)
@@ -117,7 +128,8 @@ class VehicleNodeSettings:
 
 
 # the output topics, by the names node.wait_for_subscribers knows them
-OUTPUTS = (topics.POSE, topics.ODOMETRY, topics.GROUND_TRUTH, topics.APPLIED_WRENCH)
+OUTPUTS = (topics.POSE, topics.ODOMETRY, topics.GROUND_TRUTH, topics.APPLIED_WRENCH,
+           topics.STEP_RECORD)
 
 
 class VehicleNode(ManagedNode):
@@ -160,6 +172,9 @@ class VehicleNode(ManagedNode):
                                       self._params.fins.phase_initial)
         self._command: FinSetpoint | None = None
         self._command_stamp_ns: int | None = None
+        self._command_safe = False          # the command is the allocation's safe one
+        self._pose_stamp: int | None = None  # stamp of the fresh pose the next step answers
+        self._step_stamp: int | None = None  # stamp of the published state the next step leaves
         self._steps = 0
         self.dropped = 0
         self.lockstep = self.settings.clock_mode == LOCKSTEP
@@ -180,7 +195,9 @@ class VehicleNode(ManagedNode):
         self.create_timer(GRAPH_CHECK_PERIOD, lambda: self.check_fin_publishers(False))
         # stamp [ns] -> target_reached of the newest guidance setpoints (stop_at_target)
         self._reached: dict = {}
-        if self.lockstep and self.settings.stop_at_target:
+        self.step_log = (StepRecorder(self, self._on_setpoint) if self.settings.step_record
+                         else None)
+        if self.lockstep and self.settings.stop_at_target and self.step_log is None:
             self.create_subscription(GuidanceSetpoint, topics.SETPOINT, self._on_setpoint,
                                      qos.CONTROL)
         self._last_step = (round(self.settings.time_limit / self._params.period)
@@ -235,6 +252,7 @@ class VehicleNode(ManagedNode):
             self.dropped += 1
             return
         self._command, self._command_stamp_ns = setpoint, stamp
+        self._command_safe = msg.mode == FinCommand.MODE_SAFE
 
     def _on_setpoint(self, msg: GuidanceSetpoint) -> None:
         stamp = stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec)
@@ -258,7 +276,7 @@ class VehicleNode(ManagedNode):
 
         ``resend`` publishes the current step again without a new measurement.
         """
-        stamp = self.stamp_ns()
+        stamp = self._step_stamp = self.stamp_ns()   # the step's stamp (its record's)
         if self.pub_clock is not None:
             clock = Clock()
             clock.clock.sec, clock.clock.nanosec = ns_to_stamp(stamp)
@@ -266,10 +284,13 @@ class VehicleNode(ManagedNode):
         self.pub_truth.publish(self._truth_message(stamp))
         if not resend:
             self.measurement = self.vehicle.measure()
+            self._pose_stamp = None
         if self.measurement is None:
             return False
         self.publish_measurement(self.stamp_ns(self.measurement.stamp))
-        return self.measurement.stamp == self.vehicle.time   # a fresh sample, not a held one
+        fresh = self.measurement.stamp == self.vehicle.time   # not a held (frozen) sample
+        self._pose_stamp = stamp if fresh else None
+        return fresh
 
     def publish_measurement(self, stamp: int) -> None:
         m = self.measurement
@@ -285,24 +306,45 @@ class VehicleNode(ManagedNode):
         self.pub_odom.publish(odom)
         self.pub_pose.publish(pose)
 
-    def advance(self) -> None:
-        """Step the plant one period with the watchdog-checked newest command."""
+    def decide(self) -> FinSetpoint:
+        """Return what the fins get from this step on: the watchdog-checked newest command.
+
+        With ``node.step_record`` the step's record is published (and its deadlines
+        counted) here, before the plant steps.
+        """
         now = self.stamp_ns()
         stamp_s = None if self._command_stamp_ns is None else self._command_stamp_ns * 1e-9
         setpoint, safe = select_command(self._command, stamp_s, now * 1e-9,
                                         self._params.command_timeout, self._safe)
+        watchdog = safe
         if safe and self._command is not None:
             self.get_logger().warning('fin command stale: applying the safe command',
                                       throttle_duration_sec=1.0)
         self.check_fin_publishers()
-        if self.fin_guard.foreign_present and self.settings.on_foreign_publisher == 'safe':
+        foreign = (self.fin_guard.foreign_present
+                   and self.settings.on_foreign_publisher == 'safe')
+        if foreign:
             setpoint = self._safe
             self.get_logger().warning('a foreign publisher on fin_command: applying the safe '
                                       'command (node.on_foreign_publisher = safe)',
                                       throttle_duration_sec=1.0)
             safe = True
         self.fins_safe = safe
-        self.vehicle.step(setpoint)
+        self._record(setpoint, applied_reason(self._command is not None, watchdog,
+                                              self._command_safe, foreign))
+        return setpoint
+
+    def _record(self, setpoint: FinSetpoint, applied: int) -> None:
+        if self.step_log is not None:
+            stamp = self._step_stamp if self._step_stamp is not None else self.stamp_ns()
+            self.step_log.record(stamp, self.vehicle.true_state,
+                                 getattr(self, 'measurement', None), setpoint, applied,
+                                 self._pose_stamp, self._command_stamp_ns,
+                                 self.fin_guard.dropped if self.fin_guard else {})
+
+    def advance(self) -> None:
+        """Step the plant one period with the watchdog-checked newest command."""
+        self.vehicle.step(self.decide())
         self._steps += 1
         self._publish_wrench()
 
@@ -325,8 +367,11 @@ class VehicleNode(ManagedNode):
 
     def outputs(self) -> dict:
         """Return the output publishers by their names in :data:`OUTPUTS`."""
-        return dict(zip(OUTPUTS, (self.pub_pose, self.pub_odom, self.pub_truth,
+        pubs = dict(zip(OUTPUTS, (self.pub_pose, self.pub_odom, self.pub_truth,
                                   self.pub_wrench)))
+        if self.step_log is not None:
+            pubs[topics.STEP_RECORD] = self.step_log.publisher
+        return pubs
 
     def outputs_subscribed_by(self, name: str, outputs=None) -> bool:
         """Return True once node ``name`` (relative: in this namespace) subscribes to each output.
@@ -358,6 +403,8 @@ class VehicleNode(ManagedNode):
         """Log why, step once with the safe command, publish that state; the exit code."""
         self.get_logger().error(f'{self.vehicle.outside_work_volume}: safe command '
                                 f'(zero frequency, neutral deflection), stopping the run')
+        self._step_stamp, self._pose_stamp = self.stamp_ns(), None
+        self._record(self._safe, OUTSIDE_WORK_VOLUME)
         self.vehicle.step(self._safe)   # the vehicle applies its safe command anyway
         self._steps += 1
         self._publish_wrench()
@@ -399,7 +446,10 @@ class VehicleNode(ManagedNode):
         """
         stamp = self.stamp_ns()
         return self._command_stamp_ns == stamp and (
-            not self.settings.stop_at_target or stamp in self._reached)
+            not self.settings.stop_at_target or stamp in self._reached) and (
+            self.step_log is None or self.step_log.inputs_for(
+                stamp, FinCommand.MODE_SAFE if self._command_safe else
+                FinCommand.MODE_TRACKING))
 
     def last_step_reason(self) -> str | None:
         """Why the current step is the run's last one (lockstep), or None."""
@@ -449,6 +499,7 @@ def run_lockstep(node: VehicleNode, executor) -> None:
         reason = node.last_step_reason()
         if reason is not None:
             log.info(f'{reason} at t = {node.vehicle.time:.2f} s: last step, holding')
+            node.decide()                       # its record: what the fins get from now on
             while running():                    # nothing new until shut down
                 executor.spin_once(timeout_sec=0.1)
             return
@@ -491,6 +542,23 @@ def wait_for_subscribers(node: VehicleNode, executor) -> None:
     node.get_logger().info(f'{", ".join(names)} subscribe to their outputs: starting')
 
 
+def wait_for_inputs(node: VehicleNode, executor) -> None:
+    """Lockstep with a step record: wait until its setpoint and wrench inputs are matched.
+
+    The first pose is re-sent until answered, but the allocation re-sends only its
+    command, so a demand sent before the vehicle matched its publisher would be lost.
+    """
+    if node.step_log is None or not node.lockstep:
+        return
+    deadline = time.monotonic() + node.settings.startup_timeout
+    while running() and not node.step_log.matched():
+        if time.monotonic() > deadline:
+            node.get_logger().warning('guidance/setpoint and wrench have no matched '
+                                      'publisher: starting anyway')
+            return
+        executor.spin_once(timeout_sec=0.05)
+
+
 _STOP = threading.Event()    # set by SIGINT / SIGTERM (see spin)
 
 
@@ -525,6 +593,7 @@ def spin(node: VehicleNode, executor) -> None:
                 executor.spin_once(timeout_sec=0.05)
                 continue
             wait_for_subscribers(node, executor)
+            wait_for_inputs(node, executor)
             if node.lockstep:
                 run_lockstep(node, executor)
             else:
@@ -540,6 +609,10 @@ def spin(node: VehicleNode, executor) -> None:
         if guard is not None and guard.dropped:
             node.get_logger().error(f'dropped fin commands from foreign publishers: '
                                     f'{guard.dropped}')
+        # every reader (the recorder, the launcher) acknowledged what was sent before
+        # the process goes: a reliable sample not yet repaired dies with its writer
+        if rclpy.ok():
+            wait_for_acks(node.outputs().values())
         for s, h in previous.items():
             signal.signal(s, h)
 
