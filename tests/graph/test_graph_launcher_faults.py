@@ -64,6 +64,30 @@ def test_sigint_mid_run_stops_every_child_promptly_and_the_bag_is_valid(tmp_path
     assert counts['/robcutt/ground_truth'] >= len(commands)
 
 
+def test_a_killed_recorder_ends_the_run_and_the_launcher_recovers_its_bag(tmp_path, probe):
+    """SIGKILL leaves the bag without its index (the indexed reader refuses it): the
+    launcher names the recorder, recovers the bag and says so; it then opens."""
+    bag = tmp_path / 'bag'
+    seen = tracking_commands(probe)
+    launcher = _bringup('--scenario', 'paper_n1', '--clock', 'realtime', '--record', str(bag),
+                        '--run-dir', str(tmp_path / 'run'), *launcher_domain())
+    try:
+        pids = launcher_pids(tmp_path / 'run')
+        assert probe.spin_until(lambda: len(seen) >= 40, 120, [launcher])    # 2 s of loop
+        os.kill(pids['recorder'], signal.SIGKILL)
+        _, err = launcher.communicate(timeout=60)
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    assert launcher.returncode == 1, err
+    assert 'node recorder exited with code -9' in err
+    assert f'bringup: the recorder exited with code -9 before finishing {bag}: recovered ' \
+        in err
+    with AnyReader([bag]) as reader:                     # a third-party reader opens it
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts['/robcutt/fin_command'] > 0 and counts['/robcutt/step_record'] > 0
+
+
 def test_restart_policy_restarts_a_killed_controller_and_the_fins_ramp_back(tmp_path, probe):
     bag = tmp_path / 'bag'
     seen = tracking_commands(probe)

@@ -104,13 +104,24 @@ def assert_odom_values(msgs, indices):
                and m.child_frame_id == topics.BODY_FRAME for m in msgs)
 
 
-def assert_full_bag(bag: Path, ns: str, n: int, extra_topics=()):
+GLOBAL = ('/rosout', '/diagnostics')    # recorded by default too (the nodes' logs, health)
+
+
+def assert_full_bag(bag: Path, ns: str, n: int, extra_topics=(), logs: bool = False):
+    """``logs``: recorded without a topic list, so /rosout is in the bag as well (at least
+    the recorder's own lines), as rcl_interfaces/msg/Log."""
     fin, odom, path = f'{ns}/fin_command', f'{ns}/ground_truth', f'{ns}/helical_path'
     counts = assert_metadata_agrees_with_file(bag)
+    if logs:
+        assert counts.pop('/rosout') > 0
+        counts.pop('/diagnostics', None)
     assert counts == {fin: n, odom: n, path: 1, **{t: 0 for t in extra_topics}}
 
     # rosbags, on the bag folder
     read = rosbags_read(bag)
+    if logs:
+        assert read.pop('/rosout')[0] == 'rcl_interfaces/msg/Log'
+        read.pop('/diagnostics', None)
     assert {t: v[0] for t, v in read.items()} == {
         fin: FIN, odom: ODOM, path: PATH, **{t: FIN for t in extra_topics}}
     assert_fin_values(read[fin][1], range(n))
@@ -124,6 +135,8 @@ def assert_full_bag(bag: Path, ns: str, n: int, extra_topics=()):
     # mcap-ros2-support, on the file
     by_topic = {}
     for m in read_ros2_messages(str(bag / f'{bag.name}_0.mcap')):
+        if m.channel.topic in GLOBAL:
+            continue
         by_topic.setdefault(m.channel.topic, []).append(m)
         assert m.schema.name == {fin: FIN, odom: ODOM, path: PATH}[m.channel.topic]
         assert m.log_time_ns > 0 and m.publish_time_ns > 0
@@ -162,7 +175,7 @@ def test_round_trip_sigint(tmp_path, namespace, processes):
 
 
 def test_sigterm_records_the_namespace_by_discovery(tmp_path, namespace, processes):
-    """No topic list: every topic of the recorder's namespace, not /rosout."""
+    """No topic list: every topic of the recorder's namespace, and /rosout."""
     n = 40
     bag = tmp_path / 'discovered'
     recorder = processes.recorder(bag, tmp_path / 'recorder.log', FAST, ns=namespace)
@@ -173,7 +186,7 @@ def test_sigterm_records_the_namespace_by_discovery(tmp_path, namespace, process
 
     assert recorder.stop(signal.SIGTERM) == 0, recorder.log
     assert publisher.stop() == 0
-    assert_full_bag(bag, namespace, n, extra_topics=[f'{namespace}/burst'])
+    assert_full_bag(bag, namespace, n, extra_topics=[f'{namespace}/burst'], logs=True)
 
 
 def test_sigkill_loses_at_most_the_open_chunk(tmp_path, namespace, processes):

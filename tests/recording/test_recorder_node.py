@@ -50,7 +50,8 @@ def test_recorder_class_records_its_namespace(tmp_path, context):
         assert recorder.params.discovery_period == 0.1 and recorder.params.topics == ()
         assert recorder.describe_parameter('discovery_period').floating_point_range
         assert recorder.wanted(f'{ns}/anything') and not recorder.wanted('/elsewhere/x')
-        assert not recorder.wanted('/rosout') and not recorder.wanted(f'{ns}/_hidden')
+        assert not recorder.wanted('/parameter_events') and not recorder.wanted(f'{ns}/_hidden')
+        assert recorder.wanted('/rosout') and recorder.wanted('/diagnostics')   # as -a
         assert spin_until(executor, lambda: fin_pub.get_subscription_count() >= 1 and
                           recorder.counts.get(f'{ns}/helical_path') == 1)
         for i in range(25):
@@ -60,7 +61,9 @@ def test_recorder_class_records_its_namespace(tmp_path, context):
         assert spin_until(executor, lambda: recorder.counts.get(f'{ns}/fin_command') == 25)
         recorder.close()
         recorder.close()   # idempotent
-        assert recorder.counts == {f'{ns}/fin_command': 25, f'{ns}/helical_path': 1}
+        ours = {t: n for t, n in recorder.counts.items() if t.startswith(ns)}
+        assert ours == {f'{ns}/fin_command': 25, f'{ns}/helical_path': 1}
+        assert set(recorder.counts) - set(ours) <= {'/rosout', '/diagnostics'}
     finally:
         executor.shutdown()
         recorder.destroy_node()

@@ -64,15 +64,27 @@ def helical_path_msg(res) -> HelicalPath:
 
 @pytest.fixture(scope='module')
 def bag(tmp_path_factory):
+    return write_bag(tmp_path_factory.mktemp('report') / 'synthetic')
+
+
+LATE = (3, 17)              # steps whose record says late
+STALE = (17, 18, 19)        # steps whose fins got a safe command from stale input
+
+
+def write_bag(path, finish: bool = True):
+    """The synthetic run as a bag, with the vehicle's step records; ``finish`` False
+    leaves it as a killed recorder does: every chunk flushed, no index (summary, footer)."""
+    from robcutt_msgs.msg import StepRecord
     res, t, xyz, uvw, efforts, fins, reached = synthetic_run()
-    path = tmp_path_factory.mktemp('report') / 'synthetic'
     topics = {'helical_path': 'robcutt_msgs/msg/HelicalPath',
               'helical_path/samples': 'nav_msgs/msg/Path',     # must not be taken for the path
               'ground_truth': 'nav_msgs/msg/Odometry',
               'guidance/setpoint': 'robcutt_msgs/msg/GuidanceSetpoint',
               'fin_command': 'robcutt_msgs/msg/FinCommand',
-              'wrench': 'geometry_msgs/msg/WrenchStamped'}
-    with BagWriter(path) as writer:
+              'wrench': 'geometry_msgs/msg/WrenchStamped',
+              'step_record': 'robcutt_msgs/msg/StepRecord'}
+    writer = BagWriter(path).open()
+    if True:
         for name, type_name in topics.items():
             writer.add_topic(f'{NS}/{name}', type_name,
                              [qos.LATCHED if name.startswith('helical') else qos.CONTROL])
@@ -98,6 +110,15 @@ def bag(tmp_path_factory):
             w = stamp(WrenchStamped(), ns)
             w.wrench.force.x, w.wrench.torque.z, w.wrench.force.z = efforts[i]
             put('wrench', w, ns)
+            r = stamp(StepRecord(), ns)
+            r.step, r.steps = i, i + 1
+            r.late_steps = sum(1 for k in LATE if k <= i)
+            r.stale_safe_steps = sum(1 for k in STALE if k <= i)
+            put('step_record', r, ns)
+    if finish:
+        writer.close()
+    else:
+        writer.flush()          # on disk, as the recorder's flush timer leaves it
     return path
 
 
@@ -143,7 +164,35 @@ def test_report_figures_and_metrics(bag, tmp_path):
                                  'fin_command': f'{NS}/fin_command', 'wrench': f'{NS}/wrench'}
     md = (out / 'metrics.md').read_text()
     assert '| landed | yes |' in md
+    assert report['deadlines'] == {'steps': N, 'late_steps': 2, 'late_fraction': 2 / N,
+                                   'stale_safe_outputs': 3, 'late_after_s': 0.05,
+                                   'topic': f'{NS}/step_record'}
+    assert f'| late steps (fin command after the next step) | 2 of {N} (0.50 %) |' in md
+    assert '| safe outputs from stale input | 3 |' in md
     assert f"{expected['landing_time_s']:.4g} s" in md
+
+
+def test_report_recovers_a_bag_its_recorder_left_without_an_index(tmp_path, capsys):
+    """A SIGKILLed recorder leaves no summary or footer: the indexed reader refuses the
+    file; the report recovers it in place (every flushed chunk) and says so."""
+    from rosbags.highlevel import AnyReader
+    from robcutt_bringup.recording.bag_writer import scan
+    path = write_bag(tmp_path / 'killed', finish=False)
+    mcap = path / 'killed_0.mcap'
+    assert not scan(mcap).complete
+    with pytest.raises(Exception, match='magic'):            # the indexed reader refuses it
+        with AnyReader([path]) as reader:
+            list(reader.messages())
+    assert cli.main([str(path), '--out', str(tmp_path / 'out')]) == 0
+    err = capsys.readouterr().err
+    assert f'report: {path} had no index (its recorder was killed): recovered ' in err
+    assert scan(mcap).complete
+    report = json.loads((tmp_path / 'out' / 'metrics.json').read_text())
+    assert report['samples'] == N and report['deadlines']['late_steps'] == 2
+    # a finished bag is reported as it is, and not touched
+    before = mcap.stat().st_mtime_ns
+    assert cli.main([str(path), '--out', str(tmp_path / 'again')]) == 0
+    assert 'recovered' not in capsys.readouterr().err and mcap.stat().st_mtime_ns == before
 
 
 def test_series_use_header_stamps(bag):

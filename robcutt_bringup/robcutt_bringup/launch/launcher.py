@@ -149,6 +149,7 @@ def _launch(args, scenario, env: dict) -> int:
     if code is not None:
         return code
     run = _run_graph(args, scenario, session, supervisor, nodes, recorder)
+    run_summary.recover_bag(args.record, run['codes'].get('recorder'))
     # Take what is still queued from the stopped graph (no stop check: we are stopping).
     drain(session.executor, session.monitor, 0.1, 5.0, spin=plain_spin)
     wall = time.perf_counter() - wall0

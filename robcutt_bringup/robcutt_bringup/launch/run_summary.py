@@ -9,6 +9,7 @@ warnings, the printed summary, the trajectory CSV and the exit code.
 from __future__ import annotations
 
 import json
+import os
 import sys
 
 from robcutt_bringup.launch.lifecycle_driver import TransitionFailed
@@ -72,6 +73,30 @@ def warn_foreign(summary: dict) -> None:
                     else 'not used')
             print(f'bringup: ERROR: {n} messages on {topic} from {path}, {what}',
                   file=sys.stderr, flush=True)
+
+
+def recover_bag(path: str | None, code) -> str | None:
+    """Make the bag of a recorder that did not finish it readable again, and say so.
+
+    ``code``: the recorder's exit code (a SIGKILL: -9). A bag the recorder finished is
+    left alone. Returns the line printed, or None.
+    """
+    from robcutt_bringup.recording.bag_writer import recover
+    if not path or code == 0 or not os.path.isdir(path):
+        return None
+    try:
+        found = recover(path)
+    except (OSError, ValueError) as exc:
+        line = (f'bringup: the recorder exited with code {code}; its bag {path} cannot be '
+                f'recovered: {exc}')
+    else:
+        if found.complete:
+            return None
+        line = (f'bringup: the recorder exited with code {code} before finishing {path}: '
+                f'recovered {sum(found.counts.values())} messages (every chunk closed '
+                f'before; {found.dropped_bytes} bytes of its unfinished chunk lost)')
+    print(line, file=sys.stderr, flush=True)
+    return line
 
 
 def report_failure(failed: tuple, codes: dict, started: list) -> None:

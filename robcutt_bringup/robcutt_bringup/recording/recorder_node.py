@@ -114,6 +114,11 @@ def announced_hash(publishers) -> str | None:
     return None
 
 
+def _info(info, key: str):
+    """A timestamp of a message's info (a ``Source`` or rclpy's dict); None if absent."""
+    return info.get(key) if isinstance(info, dict) else getattr(info, key, None)
+
+
 def _frange(lo, hi):
     return [FloatingPointRange(from_value=lo, to_value=hi)]
 
@@ -289,12 +294,12 @@ class Recorder(Node):
             self, ClockMsg, CLOCK_TOPIC, qos, on_clock, raw=True)
 
     def _record(self, topic: str, data: bytes, info) -> None:
-        """Write one message; ``info``: its ``message_source.Source`` (the timestamps)."""
+        """Write one message; ``info``: its ``message_source.Source``, or rclpy's info dict."""
         if not self.sim_time:
             now = self.get_clock().now().nanoseconds
-            self.bag.write(topic, data, now, info.source_timestamp or now)
+            self.bag.write(topic, data, now, _info(info, 'source_timestamp') or now)
             return
-        received = int(info.received_timestamp or 0)
+        received = int(_info(info, 'received_timestamp') or 0)
         if topic == CLOCK_TOPIC:
             stamp = clock_ns(data)
             self.bag.write(topic, data, stamp, stamp)

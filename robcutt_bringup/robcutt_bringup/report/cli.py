@@ -6,7 +6,12 @@ Writes into DIR (default ``<BAG>_report`` beside the bag):
   (the paper's Figs. 9-12 / 14-17, see :mod:`.figures`);
 * ``metrics.json`` and ``metrics.md``: :func:`robcutt_bringup.analysis.metrics.summarize` of the
   ground truth (else the tracked pose) against the helix of the ``helical_path``
-  message, the same code as ``simulate`` and ``bringup``.
+  message, the same code as ``simulate`` and ``bringup``, and the run's deadlines (late
+  steps, safe outputs from stale input) from the vehicle's ``step_record``.
+
+A bag whose recorder was killed has no index (MCAP summary and footer): the report
+recovers it first (``robcutt_bringup.recording.bag_writer.recover``, in place, every
+chunk closed before the kill) and says so.
 """
 from __future__ import annotations
 
@@ -16,7 +21,7 @@ import struct
 import sys
 
 from robcutt_bringup.analysis.metrics import fin_limits_of, FIN_NAMES, path_error_series, summarize
-from robcutt_bringup.report.extract import load_run, ReportError, RunSeries
+from robcutt_bringup.report.extract import deadlines_of, load_run, ReportError, RunSeries
 from robcutt_bringup.run import cli_options as cli
 from robcutt_bringup.scenario import MetricsParams
 
@@ -97,19 +102,52 @@ def markdown(report: dict) -> str:
              + ', '.join(f'{role} from `{topic}`'
                          for role, topic in sorted(report['sources'].items())), '',
              '| metric | value |', '|---|---|']
+    d = report.get('deadlines')
+    rows += ([('late steps (fin command after the next step)',
+               f"{d['late_steps']} of {d['steps']} ({100.0 * d['late_fraction']:.2f} %)"),
+              ('safe outputs from stale input', str(d['stale_safe_outputs']))] if d else
+             [('late steps, safe outputs from stale input', 'no step_record in the bag')])
     lines += [f'| {k} | {v} |' for k, v in rows]
     lines += ['', 'Figures: ' + ', '.join(f'`{f}`' for f in report['figures']), '']
     return '\n'.join(lines)
 
 
+def recover_unindexed(bag: str) -> bool:
+    """Recover a bag whose MCAP file has no index (its writer died); True if it did."""
+    from robcutt_bringup.recording.bag_writer import recover, scan
+    from robcutt_bringup.recording.reader import bag_file
+    folder = bag if os.path.isdir(bag) else os.path.dirname(os.path.abspath(bag))
+    try:
+        before = scan(bag_file(bag))
+        # only an MCAP file that its writer began (a header, channels) and never finished
+        if before.complete or not before.channels:
+            return False
+        found = recover(folder)
+    except Exception:       # broad on purpose: not a bag at all; load_run says why
+        return False
+    if found.complete:
+        return False
+    print(f'report: {bag} had no index (its recorder was killed): recovered '
+          f'{sum(found.counts.values())} messages, {found.dropped_bytes} bytes of an '
+          'unfinished chunk dropped', file=sys.stderr)
+    return True
+
+
 def read_bag(bag: str) -> RunSeries:
-    """``load_run`` with every way a file can fail to be a bag turned into ReportError."""
+    """``load_run`` with every way a file can fail to be a bag turned into ReportError.
+
+    A bag without an index is recovered first (:func:`recover_unindexed`).
+    """
     from mcap.exceptions import McapError
     try:
         return load_run(bag)
     except ReportError:
         raise
-    except (McapError, struct.error, EOFError) as exc:
+    except (McapError, struct.error, EOFError, ValueError) as exc:
+        if recover_unindexed(bag):
+            return read_bag(bag)
+        if isinstance(exc, ValueError):
+            raise
         raise ReportError(f'{bag}: not a readable MCAP bag ({type(exc).__name__}: '
                           f'{str(exc) or "truncated"})') from None
     except OSError as exc:
@@ -133,6 +171,7 @@ def make_report(bag: str, out_dir: str, threshold: float, dwell: float) -> dict:
         'helix': helix_dict(run),
         'metrics': metrics,
         'figures': [os.path.basename(f) for f in figures],
+        'deadlines': deadlines_of(bag),
     }
     with open(os.path.join(out_dir, 'metrics.json'), 'w', encoding='utf-8') as stream:
         json.dump(report, stream, indent=2)

@@ -209,3 +209,29 @@ def load_run(bag: str) -> RunSeries:
     efforts = _efforts(by_role, position, t0)
     sources = {r: t for r, t in sources.items() if by_role.get(r)}   # what was used
     return RunSeries(helix, sources, position, velocity, setpoint, fins, efforts, t0)
+
+
+STEP_RECORD_TYPE = 'robcutt_msgs/msg/StepRecord'
+
+
+def deadlines_of(bag: str) -> dict | None:
+    """Return the run's deadline figures from the vehicle's last ``step_record``, or None.
+
+    (steps, late steps and safe outputs from stale input, as the launcher's summary;
+    None when the bag has no step record: a run without ``node.step_record``.)
+    """
+    from robcutt_sim.deadlines import deadline_summary
+    topic = find_topic(bag_topics(bag), names.STEP_RECORD, STEP_RECORD_TYPE)
+    if topic is None:
+        return None
+    last, period = None, None
+    for m in read_messages(bag, [topic]):
+        if last is not None and period is None:
+            period = (_stamp_ns(m) - _stamp_ns(last)) * 1e-9
+        last = m
+    if last is None:
+        return None
+    r = last.msg
+    return dict(deadline_summary(r.steps, r.late_steps, r.stale_safe_steps, period or 0.0),
+                topic=topic)
+
