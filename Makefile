@@ -18,6 +18,9 @@ PACKAGES := robcutt_msgs robcutt_guidance robcutt_control robcutt_sim robcutt_br
 SOURCES := $(shell find $(PACKAGES) -type f -not -path '*/__pycache__/*' -not -name '*.pyc')
 ENTER := set +u; source tools/env.bash; set -u
 PYTEST_ARGS ?= tests
+# make test runs the suite on two workers (pytest-xdist), one test module per worker at a
+# time (its module fixtures run once); each worker claims its own ROS_DOMAIN_ID.
+PYTEST_WORKERS ?= -n 2 --dist loadfile
 # The tiers make test-fast leaves out (markers of pytest.ini).
 FAST_MARKERS ?= not graph and not slow
 RUN_ARGS ?=
@@ -58,7 +61,7 @@ lint: $(BUILD_STAMP)
 
 test: lint
 	$(ENTER)
-	python -m pytest $(PYTEST_ARGS)
+	python -m pytest $(PYTEST_WORKERS) $(PYTEST_ARGS)
 
 test-fast: $(BUILD_STAMP)
 	$(ENTER)

@@ -115,7 +115,7 @@ def announced_hash(publishers) -> str | None:
 
 
 def _info(info, key: str):
-    """A timestamp of a message's info (a ``Source`` or rclpy's dict); None if absent."""
+    """Return a timestamp of a message's info (a ``Source`` or rclpy's dict), or None."""
     return info.get(key) if isinstance(info, dict) else getattr(info, key, None)
 
 

@@ -234,4 +234,3 @@ def deadlines_of(bag: str) -> dict | None:
     r = last.msg
     return dict(deadline_summary(r.steps, r.late_steps, r.stale_safe_steps, period or 0.0),
                 topic=topic)
-
