@@ -132,6 +132,11 @@ def test_report_missing_bag_and_bad_options(tmp_path):
      '--profile /nonexistent/dir/p'),
     ('bench_fin_activity', ['--noise-scales', '-1'], 'argument --noise-scales'),
     ('bench_fin_activity', ['--freq-rates', '0'], 'argument --freq-rates'),
+    ('bench_soak', ['--duration', '0'], 'argument --duration'),
+    ('bench_soak', ['--baseline', '/nonexistent/tree'],
+     '--baseline /nonexistent/tree: no tools/env.bash'),
+    ('bench_resources', ['--baseline', '/nonexistent/tree'],
+     '--baseline /nonexistent/tree: no tools/env.bash'),
 ])
 def test_sweep_and_bench_bad_values(tmp_path, executable, args, needle):
     proc = run('robcutt_bringup', executable, *args, cwd=tmp_path, timeout=60)

@@ -1,7 +1,7 @@
 """``ros2 run robcutt_bringup bench_latency``: control latency and 20 Hz jitter, real time.
 
     bench_latency [--cycles 2000] [--scenario paper_n2] [--executor events|single]
-                  [--compose] [--fin-only] [--micro] [--json]
+                  [--compose] [--fin-only] [--micro] [--baseline DIR] [--json]
 
 Starts the graph with the launcher in real time on a domain this process holds, and
 runs a probe node alongside, subscribed to every message of the control chain
@@ -28,6 +28,9 @@ own executor delay.
 
 ``--executor`` picks the nodes' executor (``ROBCUTT_EXECUTOR``, read by
 ``robcutt_ros.node_main``) for an A/B comparison; the default is node_main's.
+``--baseline DIR`` first measures another built work tree's graph (old beside new,
+:mod:`.compare`). The table goes to ``doc/results/bench_latency[_compose].md``.
+Targets: p99 <= 8 ms with separate processes, <= 2 ms composed.
 """
 from __future__ import annotations
 
@@ -145,7 +148,7 @@ def make_probe(namespace: str):
     return Probe
 
 
-def run_graph(args) -> tuple[dict, dict | None, str]:
+def run_graph(args, baseline: str | None = None) -> tuple[dict, dict | None, str]:
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
 
@@ -155,7 +158,8 @@ def run_graph(args) -> tuple[dict, dict | None, str]:
     warmup = 5.0
     limit = args.cycles * PERIOD_NS * 1e-9 + warmup + 5.0
     launch = Launch(['--scenario', args.scenario, '--clock', 'realtime',
-                     '--time-limit', f'{limit:.1f}', *(['--compose'] if args.compose else [])])
+                     '--time-limit', f'{limit:.1f}', *(['--compose'] if args.compose else [])],
+                    baseline=baseline)
     os.environ['ROS_DOMAIN_ID'] = str(launch.domain_id)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     rclpy.init(args=[])
@@ -331,28 +335,59 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--micro', action='store_true',
                         help='also run the in-process micro-benchmarks')
     parser.add_argument('--json', action='store_true', help='also print the figures as JSON')
+    from robcutt_bringup.bench.resources import add_baseline_option
+    add_baseline_option(parser)
     return parser
 
 
 def main(argv=None) -> int:
     from robcutt_bringup.bench.resources import machine, machine_line
 
+    from robcutt_bringup.bench.compare import check_baseline, table, write_results
     args = build_parser().parse_args(argv)
+    try:
+        baseline = check_baseline(args.baseline)
+    except ValueError as exc:
+        print(f'bench_latency: {exc}', file=sys.stderr)
+        return 2
     print(machine_line(), flush=True)
-    records, _, _ = run_graph(args)
-    res = analyse(records)
-    res['composed'] = args.compose
-    res['target_p99_ms'] = 1.5 if args.compose else 8.0
-    if res['cycles'] < args.cycles:
-        print(f'bench_latency: only {res["cycles"]} cycles measured', file=sys.stderr)
-    print(format_result(res))
+    columns, res = [], None
+    for label, tree in ([('baseline', baseline)] if baseline else []) + [('this tree', None)]:
+        load = os.getloadavg()[0]
+        res = measure(args, tree)
+        if res['cycles'] == 0:
+            return 1
+        lat, jit = res['latency'], res['jitter']
+        columns.append((f'{label} (load {load:.1f})', {
+            'p50': lat['p50_ms'], 'p99': lat['p99_ms'], 'max': lat['max_ms'],
+            'jitter': jit['std_ms'], 'cycles': res['cycles']}))
+    text = (f"pose stamp -> fin_command, {'composed' if args.compose else 'separate processes'}"
+            ', real time\n\n' + table(columns, [
+                ('p50 [ms]', 'p50', '.2f'), ('p99 [ms]', 'p99', '.2f'),
+                ('max [ms]', 'max', '.2f'), ('jitter std at fin_command [ms]', 'jitter', '.2f'),
+                ('cycles', 'cycles', 'd')]))
+    print(text)
+    write_results('bench_latency' + ('_compose' if args.compose else ''),
+                  'Control latency in real time', text)
     out = {'machine': machine(), 'executor': args.executor or 'default', **res}
     if args.micro:
         out['micro'] = micro(args.scenario)
         print(format_micro(out['micro']))
     if args.json:
         print(json.dumps(out, indent=2))
-    return 0 if res['cycles'] > 0 else 1
+    return 0
+
+
+def measure(args, baseline: str | None) -> dict:
+    """One real-time run (``baseline``: that work tree's graph); its figures, printed."""
+    records, _, _ = run_graph(args, baseline)
+    res = analyse(records)
+    res['composed'] = args.compose
+    res['target_p99_ms'] = 2.0 if args.compose else 8.0
+    if res['cycles'] < args.cycles:
+        print(f'bench_latency: only {res["cycles"]} cycles measured', file=sys.stderr)
+    print(format_result(res))
+    return res
 
 
 if __name__ == '__main__':

@@ -1,13 +1,17 @@
 """``ros2 run robcutt_bringup bench_resources``: CPU and memory per node at 20 Hz, real time.
 
     bench_resources [--scenario paper_n2] [--window 60] [--warmup 10] [--clock realtime]
+                    [--record] [--compose] [--baseline DIR]
 
 Starts the graph with the launcher (``bringup --clock realtime --run-dir DIR``), reads
 the node pids from ``DIR/pids.json``, and after ``--warmup`` seconds samples each
 process's user + system CPU time (``/proc/<pid>/stat``, fields 14 and 15, all threads)
 over ``--window`` seconds of wall time, and its resident set (``VmRSS`` and the peak
 ``VmHWM`` from ``/proc/<pid>/status``). Prints one row per node, the total of the seven
-nodes (target: <= 25 % of one core), the launcher's own monitor apart, and the machine.
+nodes, the whole process tree (targets, with ``--record``: <= 25 % of one core with
+separate processes, <= 12 % composed), the launcher's own monitor apart, and the machine;
+``--baseline DIR`` first measures the same on another built work tree (old beside new,
+:mod:`.compare`). The table goes to ``doc/results/bench_resources.md``.
 
 The helpers here (``machine()``, ``Launch``) are shared by the other benchmarks.
 """
@@ -121,8 +125,9 @@ class Launch:
     ``--domain-id``, so a probe in this process can join the same graph.
     """
 
-    def __init__(self, args: list, run_dir: str | None = None):
+    def __init__(self, args: list, run_dir: str | None = None, baseline: str | None = None):
         self.domain_id = claim_domain_id()
+        self.baseline = baseline
         self.run_dir = run_dir or tempfile.mkdtemp(prefix='robcutt-bench-')
         exe = os.path.join(get_package_prefix('robcutt_bringup'), 'lib', 'robcutt_bringup',
                            'bringup')
@@ -140,7 +145,11 @@ class Launch:
 
     def start(self) -> None:
         self.wall0 = time.monotonic()
-        self.process = subprocess.Popen(self.cmd, env=self.env(), stdout=subprocess.PIPE,
+        cmd = self.cmd
+        if self.baseline:         # that tree's bringup, in its own environment
+            from robcutt_bringup.bench.compare import baseline_command
+            cmd = baseline_command(self.baseline, 'bringup', self.cmd[1:], self.env())
+        self.process = subprocess.Popen(cmd, env=self.env(), stdout=subprocess.PIPE,
                                         stderr=subprocess.PIPE, text=True)
 
     def pids(self, timeout: float = 60.0) -> dict:
@@ -233,11 +242,53 @@ def build_parser() -> argparse.ArgumentParser:
                         help='bringup --record (into a temporary folder), the recorder '
                              'counted in the total')
     parser.add_argument('--json', action='store_true', help='also print the figures as JSON')
+    add_baseline_option(parser)
     return parser
 
 
+def add_baseline_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument('--baseline', metavar='DIR',
+                        help='first measure the same on this built robcutt work tree (old '
+                        'beside new, in one run)')
+
+
 def main(argv=None) -> int:
+    from robcutt_bringup.bench.compare import check_baseline, table, write_results
     args = build_parser().parse_args(argv)
+    try:
+        baseline = check_baseline(args.baseline)
+    except ValueError as exc:
+        print(f'bench_resources: {exc}', file=sys.stderr)
+        return 2
+    print(machine_line())
+    columns = []
+    for label, tree in ([('baseline', baseline)] if baseline else []) + [('this tree', None)]:
+        load = os.getloadavg()[0]
+        result = run_once(args, tree)
+        if args.json:
+            print(json.dumps({'machine': machine(), 'tree': label, **result}, indent=2))
+        nodes = result['nodes']
+        figures = {'tree': result['process_tree_cpu_pct'], 'load': load,
+                   'nodes': result['total']['cpu_pct'],
+                   **{name: nodes[name]['cpu_pct'] for name in nodes},
+                   'launcher_rss': nodes['launcher']['rss_mib']}
+        columns.append((f'{label} (load {load:.1f})', figures))
+    rows = [('whole process tree, % of a core', 'tree', '.1f'),
+            ('the seven nodes (or the container)', 'nodes', '.1f'),
+            ('container', 'container', '.1f'), ('recorder', 'recorder', '.1f'),
+            ('launcher', 'launcher', '.1f'), ('launcher RSS [MiB]', 'launcher_rss', '.1f')]
+    text = (f"{'composed' if args.compose else 'separate processes'}, {args.clock}, "
+            f"{args.scenario}{', recorded' if args.record else ''}: CPU over "
+            f'{args.window:g} s of wall time after {args.warmup:g} s\n\n'
+            + table(columns, rows))
+    print(text)
+    write_results('bench_resources' + ('_compose' if args.compose else ''),
+                  'CPU and memory of the graph at 20 Hz', text)
+    return 0
+
+
+def run_once(args, baseline: str | None) -> dict:
+    """Run the graph once (``baseline``: that work tree's) and measure it."""
     # The run must outlast warm-up + window (+ start-up): its time limit is simulated
     # time, wall time in real time.
     limit = args.warmup + args.window + 20.0
@@ -246,9 +297,11 @@ def main(argv=None) -> int:
         extra += ['--record', os.path.join(tempfile.mkdtemp(prefix='robcutt-bench-bag-'),
                                            'bag')]
     launch = Launch(['--scenario', args.scenario, '--clock', args.clock,
-                     '--time-limit', f'{limit:.1f}', *extra], args.run_dir)
-    print(machine_line())
-    print(f'command: {" ".join(launch.cmd)}', flush=True)
+                     '--time-limit', f'{limit:.1f}', *extra],
+                    args.run_dir and os.path.join(args.run_dir, 'baseline' if baseline
+                                                  else 'this_tree'), baseline)
+    note = f'  (baseline {baseline})' if baseline else ''
+    print(f'command: {" ".join(launch.cmd)}{note}', flush=True)
     launch.start()
     try:
         pids = launch.pids()
@@ -266,14 +319,12 @@ def main(argv=None) -> int:
     print(format_table(result))
     tree = sum(r['cpu_pct'] for r in result['nodes'].values())
     result['process_tree_cpu_pct'] = tree
-    target = 15.0 if args.compose else 30.0
+    target = 12.0 if args.compose else 25.0
     print(f"whole process tree (nodes{', recorder' if args.record else ''}, launcher): "
           f'{tree:.1f} % of one core; target <= {target:.0f} % '
           f"({'composed' if args.compose else 'separate processes'}): "
           f"{'met' if tree <= target else 'MISSED'}")
-    if args.json:
-        print(json.dumps({'machine': machine(), **result}, indent=2))
-    return 0
+    return result
 
 
 if __name__ == '__main__':
