@@ -232,6 +232,9 @@ class ManagedNode(LifecycleNode):
         return found
 
     def publish_diagnostics(self) -> None:
+        """Publish the node's status on /diagnostics, at its own period, if anyone listens."""
+        if self._diagnostics.get_subscription_count() == 0:
+            return                  # nobody reads it: no status built, nothing sent
         msg = DiagnosticArray()
         msg.header.stamp = self.now_msg()
         msg.status = [self.diagnostic_status()]

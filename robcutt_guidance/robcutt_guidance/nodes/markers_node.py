@@ -132,6 +132,8 @@ class MarkersNode(ManagedNode):
         self.join.add('setpoint', self.note_input(msg), msg)
 
     def _on_joined(self, stamp: int, inputs: dict) -> None:
+        if self.pub_state.get_subscription_count() == 0:
+            return                  # nobody draws them: no shapes built, nothing sent
         pose, setpoint = inputs['pose'], inputs['setpoint']
         p, q = pose.pose.position, pose.pose.orientation
         try:

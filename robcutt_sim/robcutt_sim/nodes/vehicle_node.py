@@ -176,6 +176,7 @@ class VehicleNode(ManagedNode):
         self._pose_stamp: int | None = None  # stamp of the fresh pose the next step answers
         self._step_stamp: int | None = None  # stamp of the published state the next step leaves
         self._steps = 0
+        self._msgs: dict = {}               # the published messages, made once and reused
         self.dropped = 0
         self.lockstep = self.settings.clock_mode == LOCKSTEP
         self.pub_pose = self.create_publisher(PoseStamped, topics.POSE, qos.CONTROL)
@@ -278,7 +279,7 @@ class VehicleNode(ManagedNode):
         """
         stamp = self._step_stamp = self.stamp_ns()   # the step's stamp (its record's)
         if self.pub_clock is not None:
-            clock = Clock()
+            clock = self._msgs.setdefault('clock', Clock())     # one instance, reused
             clock.clock.sec, clock.clock.nanosec = ns_to_stamp(stamp)
             self.pub_clock.publish(clock)
         self.pub_truth.publish(self._truth_message(stamp))
@@ -294,14 +295,18 @@ class VehicleNode(ManagedNode):
 
     def publish_measurement(self, stamp: int) -> None:
         m = self.measurement
-        pose = PoseStamped()
+        pose = self._msgs.get('pose')
+        if pose is None:        # made once, then reused: rclpy copies at publish
+            pose = self._msgs['pose'] = PoseStamped()
+            pose.header.frame_id = topics.EARTH_FRAME
+            odom = self._msgs['odometry'] = Odometry()
+            odom.header.frame_id, odom.child_frame_id = topics.EARTH_FRAME, topics.BODY_FRAME
+        odom = self._msgs['odometry']
         pose.header.stamp.sec, pose.header.stamp.nanosec = ns_to_stamp(stamp)
-        pose.header.frame_id = topics.EARTH_FRAME
+        odom.header.stamp.sec, odom.header.stamp.nanosec = pose.header.stamp.sec, \
+            pose.header.stamp.nanosec
         _fill_pose(pose.pose, m.x, m.y, m.z, m.psi)
-        odom = Odometry()
-        odom.header = pose.header
-        odom.child_frame_id = topics.BODY_FRAME
-        odom.pose.pose = pose.pose
+        _fill_pose(odom.pose.pose, m.x, m.y, m.z, m.psi)
         _fill_twist(odom.twist.twist, m.u, m.v, m.w, m.r)
         self.pub_odom.publish(odom)
         self.pub_pose.publish(pose)
@@ -413,10 +418,11 @@ class VehicleNode(ManagedNode):
 
     def _truth_message(self, stamp: int) -> Odometry:
         x, y, z, psi, u, v, w, r = self.vehicle.true_state
-        odom = Odometry()
+        odom = self._msgs.get('truth')
+        if odom is None:        # made once, then reused
+            odom = self._msgs['truth'] = Odometry()
+            odom.header.frame_id, odom.child_frame_id = topics.EARTH_FRAME, topics.BODY_FRAME
         odom.header.stamp.sec, odom.header.stamp.nanosec = ns_to_stamp(stamp)
-        odom.header.frame_id = topics.EARTH_FRAME
-        odom.child_frame_id = topics.BODY_FRAME
         _fill_pose(odom.pose.pose, x, y, z, psi)
         _fill_twist(odom.twist.twist, u, v, w, r)
         return odom
