@@ -33,6 +33,7 @@ setup(
             'bench_resources = robcutt_bringup.bench.resources:main',
             'bench_lockstep_speed = robcutt_bringup.bench.lockstep_speed:main',
             'bench_soak = robcutt_bringup.bench.soak:main',
+            'bench_bag_compression = robcutt_bringup.bench.bag_compression:main',
             'bench_inprocess_speed = robcutt_bringup.bench.inprocess_speed:main',
             'bench_adrc_vs_pid = robcutt_bringup.bench.adrc_vs_pid:main',
             'bench_guidance_modes = robcutt_bringup.bench.guidance_modes:main',

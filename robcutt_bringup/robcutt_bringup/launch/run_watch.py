@@ -26,19 +26,21 @@ def plain_spin(executor, timeout: float) -> None:
 
 def drain(executor, monitor, quiet: float, limit: float, until=lambda: True,
           spin=stop_checked_spin) -> None:
-    """Spin until ``until()`` holds and no message arrived for ``quiet`` s.
+    """Spin until ``until()`` holds and ``quiet`` s of spinning brought no message.
 
-    At most ``limit`` s.
+    At most ``limit`` s. Quiet is counted in spins that found nothing, not in wall time:
+    the launcher's thread runs niced, and while it is not scheduled its queues fill.
     """
-    start = last_change = time.monotonic()
-    received = monitor.received()
+    start = time.monotonic()
+    received, empty = monitor.received(), 0
     while time.monotonic() - start < limit:
         spin(executor, 0.01)
         monitor.resolve_pending()
-        now = time.monotonic()
         if monitor.received() != received:
-            received, last_change = monitor.received(), now
-        elif now - last_change > quiet and until():
+            received, empty = monitor.received(), 0
+            continue
+        empty += 1
+        if empty * 0.01 > quiet and until():
             return
 
 

@@ -318,14 +318,22 @@ class Recorder(Node):
         """Messages recorded so far, per topic."""
         return self.bag.counts
 
-    def drain(self, executor, quiet: float = 0.2, limit: float = 3.0) -> None:
-        """Spin until no message arrived for ``quiet`` s (at most ``limit`` s)."""
+    def drain(self, executor, quiet: float = 0.2, limit: float = 10.0,
+              slice_s: float = 0.02) -> None:
+        """Spin until ``quiet`` s of spinning brought no message (at most ``limit`` s).
+
+        Quiet is counted in spins that waited their whole ``slice_s`` for nothing, not in
+        wall time: the recorder runs niced, and a starved process that was not scheduled
+        for ``quiet`` s has not found its queues empty.
+        """
         deadline = time.monotonic() + limit
-        last_count, last_change = self.bag.message_count, time.monotonic()
-        while time.monotonic() < deadline and time.monotonic() - last_change < quiet:
-            executor.spin_once(timeout_sec=0.02)
-            if self.bag.message_count != last_count:
-                last_count, last_change = self.bag.message_count, time.monotonic()
+        count, empty = self.bag.message_count, 0
+        while time.monotonic() < deadline and empty * slice_s < quiet:
+            executor.spin_once(timeout_sec=slice_s)
+            if self.bag.message_count != count:
+                count, empty = self.bag.message_count, 0
+            else:
+                empty += 1
 
     def close(self) -> None:
         """Stop recording, finish the bag and log what it holds. Idempotent."""
