@@ -12,7 +12,6 @@ file size; ``doc/bags.md`` says which the recorder uses, from these figures. The
 """
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 import tempfile
