@@ -119,10 +119,11 @@ def test_bringup_bad_scenario_file(tmp_path):
     (['--record', '/nonexistent/dir/bag'], ['--record /nonexistent/dir/bag',
                                             'does not exist']),
     (['--clock', 'fast'], ['argument --clock', "'fast'"]),
+    (['--realtime-priority', '0'], ['argument --realtime-priority', '0: must be in [1, 99]']),
     (['--profile', '/nonexistent/dir/prof'], ['--profile /nonexistent/dir/prof',
                                               'does not exist']),
 ], ids=['domain-500', 'domain-233', 'domain-negative', 'max-restarts-negative',
-        'record-no-parent', 'clock', 'profile-no-parent'])
+        'record-no-parent', 'clock', 'realtime-priority-0', 'profile-no-parent'])
 def test_bringup_bad_flags(tmp_path, args, needles):
     proc = run(BRINGUP, 'bringup', '--run-dir', str(tmp_path / 'run'), *args, cwd=tmp_path)
     assert_rejected(proc, *needles)

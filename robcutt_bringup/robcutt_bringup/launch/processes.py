@@ -50,21 +50,22 @@ def lower_thread_priority(increment: int = OBSERVER_NICE) -> int:
     return value
 
 
-def realtime_refusal(priority: int, user=None) -> str | None:
+def realtime_refusal(priority: int, user=None, python: str = sys.executable) -> str | None:
     """Why this user may not run a process under SCHED_FIFO ``priority``; None if it may.
 
-    Tried in a short-lived child (``user``: run it as that user, for tests), so nothing
-    here changes.
+    Tried in a short-lived child, so nothing here changes (``user``, ``python``: run it
+    as that user, with that interpreter; for tests).
     """
     code = (f'import os; os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param({priority}))')
     try:
-        out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+        out = subprocess.run([python, '-c', code], capture_output=True, text=True,
                              timeout=30, user=user)
     except (OSError, subprocess.SubprocessError) as exc:
         return f'cannot test it ({exc})'
     if out.returncode == 0:
         return None
     reason = (out.stderr.strip().splitlines() or ['refused'])[-1].split(': ', 1)[-1]
+    reason = reason.split('] ', 1)[-1] if reason.startswith('[Errno') else reason
     return (f'{reason}: real-time scheduling needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at '
             f'least {priority} (ulimit -r; /etc/security/limits.conf rtprio)')
 
