@@ -269,7 +269,8 @@ def main(argv=None) -> int:
             print(json.dumps({'machine': machine(), 'tree': label, **result}, indent=2))
         nodes = result['nodes']
         figures = {'tree': result['process_tree_cpu_pct'], 'load': load,
-                   'nodes': result['total']['cpu_pct'],
+                   'nodes': result['total']['cpu_pct'] or nodes.get('container', {}).get(
+                       'cpu_pct'),
                    **{name: nodes[name]['cpu_pct'] for name in nodes},
                    'launcher_rss': nodes['launcher']['rss_mib']}
         columns.append((f'{label} (load {load:.1f})', figures))
