@@ -323,7 +323,7 @@ def test_the_launcher_keeps_its_names():
     assert launcher.EXIT_CODES == (0, 1, 2, 3, 5, 130, 143)
 
 
-# --- priorities: the observers niced, the control chain real-time on request ---
+# --- priorities: the recorder niced, the control chain real-time on request ---
 
 def test_realtime_priority_refused_says_why_in_one_line():
     from robcutt_bringup.launch.processes import realtime_refusal
@@ -348,33 +348,6 @@ def test_realtime_priority_is_checked_before_any_node_starts(monkeypatch, tmp_pa
     nodes, recorder = launch_plan.make_processes(args, scenario, 1, str(tmp_path))
     assert all(p.fifo_priority == 20 and p.nice == 0 for p in nodes)   # the chain
     assert recorder.fifo_priority is None and recorder.nice == processes.OBSERVER_NICE
-
-
-def test_the_launcher_thread_runs_niced_and_its_children_do_not_inherit_it(tmp_path):
-    import os
-    import subprocess
-    import threading
-    from robcutt_bringup.launch import processes
-    result = {}
-
-    def niced_thread():
-        # the launcher's order: the supervisor (its spawner thread) first, then the nice
-        supervisor = Supervisor({'PATH': os.environ['PATH']}, str(tmp_path), lambda t: None)
-        before = os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
-        result['nice'] = processes.lower_thread_priority() - before
-        child = processes.NodeProcess('x', 'robcutt_bringup', 'simulate', [],
-                                      str(tmp_path / 'x.log'))
-        child.start = lambda env: setattr(child, 'process', subprocess.Popen(
-            ['sh', '-c', 'cat /proc/self/stat'], stdout=subprocess.PIPE, text=True))
-        supervisor._start(child)
-        result['child'] = int(child.process.communicate()[0].rsplit(')', 1)[1].split()[16])
-        result['own'] = os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
-        supervisor._spawner.shutdown()
-    t = threading.Thread(target=niced_thread)   # a thread of its own: this one stays as is
-    t.start()
-    t.join(60)
-    assert result['nice'] == processes.OBSERVER_NICE
-    assert result['child'] == result['own'] - processes.OBSERVER_NICE
 
 
 # --- step_file: the monitor's records as the in-process loop's table ---

@@ -9,7 +9,7 @@ def test_a_plain_name_waits_on_every_output_and_name_colon_outputs_on_those():
                               OUTPUTS) == [('bringup_monitor', None), ('recorder', None),
                                            ('markers', ['pose', 'ground_truth'])]
     assert waited_subscribers('', OUTPUTS) == []
-    assert OUTPUTS == ('pose', 'odometry', 'ground_truth', 'applied_wrench')
+    assert OUTPUTS == ('pose', 'odometry', 'ground_truth', 'applied_wrench', 'step_record')
 
 
 def test_an_unknown_output_is_a_parameter_error_naming_it():

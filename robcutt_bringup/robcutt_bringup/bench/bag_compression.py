@@ -58,9 +58,11 @@ def write_once(channels: dict, msgs: list, compression: str) -> tuple:
 def main(argv=None) -> int:
     parser = cli.parser('bench_bag_compression', __doc__.splitlines()[0],
                         cli.BENCH_EXIT_CODES)
-    parser.add_argument('bag', help='a recorded bag folder')
+    parser.add_argument('bag', nargs='?', help='a recorded bag folder (required)')
     parser.add_argument('--repeat', type=cli.positive_int, default=3)
     args = parser.parse_args(argv)
+    if args.bag is None:            # flags first: a bad flag is named before a missing BAG
+        parser.error('the following arguments are required: bag')
     try:
         channels, msgs = _messages(args.bag)
     except (OSError, ValueError) as exc:

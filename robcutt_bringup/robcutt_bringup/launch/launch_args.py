@@ -45,7 +45,7 @@ def _add_graph_arguments(parser: argparse.ArgumentParser) -> None:
                         help='run the control chain (the seven nodes, or the container) '
                         'under SCHED_FIFO priority N, 1-99 (needs CAP_SYS_NICE or an '
                         'RLIMIT_RTPRIO >= N; checked before any node starts); the recorder '
-                        "and the launcher's monitor always run niced")
+                        'always runs niced')
     parser.add_argument('--profile', metavar='DIR',
                         help='cProfile every process of the run (the launcher, each node '
                         'or the container, the recorder) into DIR/<name>.prof, written when '

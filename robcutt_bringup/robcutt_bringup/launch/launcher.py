@@ -42,7 +42,6 @@ from robcutt_bringup.launch.goal_client import GoalError
 from robcutt_bringup.launch.launch_plan import (EXPECTED_PUBLISHERS, make_processes, NODES,
                                                 prepare_run, write_params)
 from robcutt_bringup.launch.lifecycle_driver import bring_up, TransitionFailed
-from robcutt_bringup.launch.processes import lower_thread_priority
 from robcutt_bringup.launch.run_watch import drain, plain_spin, report_foreign, RunWatch
 from robcutt_bringup.launch.supervisor import (GraphSession, Interrupted,
                                                RECORDER_STOP_TIMEOUT, spin, STOP_GRACE,
@@ -143,7 +142,6 @@ def _launch(args, scenario, env: dict) -> int:
                            goal=bool(args.goal),
                            steps_path=os.path.join(run_dir, 'steps.bin'))
     supervisor = Supervisor(env, run_dir, say, args.on_node_exit, args.max_restarts)
-    lower_thread_priority()     # the monitor: after the loop (the nodes start elsewhere)
     wall0 = time.perf_counter()
     code = start_order.guard_domain(session, env['ROS_DOMAIN_ID'], args.allow_shared_domain)
     if code is not None:

@@ -5,9 +5,10 @@ would: the executable ``<prefix>/lib/<pkg>/<exe>`` of the package's ament prefix
 Children get their own process group, so a Ctrl-C in the terminal reaches only the
 launcher, which then stops them in order.
 
-Priorities: the observers (the recorder, and the launcher's own monitor thread,
-:func:`lower_thread_priority`) run ``OBSERVER_NICE`` steps nicer than the control chain,
-so load delays them and not the loop; ``bringup --realtime-priority N`` starts the
+Priorities: the recorder runs ``OBSERVER_NICE`` steps nicer than the control chain, so
+load delays it and not the loop (the launcher does not: its monitor takes one small
+record per step, and a niced launcher delayed its supervision and its stop under
+load); ``bringup --realtime-priority N`` starts the
 control chain under ``SCHED_FIFO`` priority N, once :func:`realtime_refusal` found that
 this user may.
 """
@@ -19,7 +20,6 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 
 from ament_index_python.packages import get_package_prefix
@@ -35,19 +35,7 @@ def _terminate_with_parent() -> None:
     libc.prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG = 1
 
 
-OBSERVER_NICE = 10   # nice increment of the recorder and of the launcher's monitor thread
-
-
-def lower_thread_priority(increment: int = OBSERVER_NICE) -> int:
-    """Make the calling thread ``increment`` nicer (Linux: nice is per thread); its new nice.
-
-    Threads and processes it starts afterwards inherit it: start processes from another
-    thread (``Supervisor`` does).
-    """
-    tid = threading.get_native_id()
-    value = min(19, os.getpriority(os.PRIO_PROCESS, tid) + increment)
-    os.setpriority(os.PRIO_PROCESS, tid, value)
-    return value
+OBSERVER_NICE = 10   # nice increment of the recorder
 
 
 def realtime_refusal(priority: int, user=None, python: str = sys.executable) -> str | None:

@@ -29,7 +29,7 @@ def drain(executor, monitor, quiet: float, limit: float, until=lambda: True,
     """Spin until ``until()`` holds and ``quiet`` s of spinning brought no message.
 
     At most ``limit`` s. Quiet is counted in spins that found nothing, not in wall time:
-    the launcher's thread runs niced, and while it is not scheduled its queues fill.
+    on a loaded machine the launcher may not be scheduled while its queues fill.
     """
     start = time.monotonic()
     received, empty = monitor.received(), 0

@@ -7,7 +7,6 @@ start in is :mod:`robcutt_bringup.launch.start_order`'s.
 """
 from __future__ import annotations
 
-import concurrent.futures
 import json
 import os
 import signal
@@ -106,16 +105,9 @@ class Supervisor:
         self.on_node_exit, self.max_restarts = on_node_exit, max_restarts
         self.started: list = []
         self.restarts = 0
-        # processes are started from this thread, made now: the launcher's own thread
-        # then runs nicer (lower_thread_priority) and the nodes do not inherit that
-        self._spawner = concurrent.futures.ThreadPoolExecutor(1, 'bringup-spawner')
-        self._spawner.submit(lambda: None).result()
-
-    def _start(self, process) -> None:
-        self._spawner.submit(process.start, self.env).result()
 
     def start(self, process, write_pids: bool = True) -> None:
-        self._start(process)
+        process.start(self.env)
         self.started.append(process)
         if write_pids:
             self.write_pids()
@@ -149,7 +141,7 @@ class Supervisor:
             self.restarts += 1
             print(f'bringup: node {p.name} exited with code {code}; restarting it '
                   f'({self.restarts}/{self.max_restarts})', file=sys.stderr, flush=True)
-            self._start(p)
+            p.start(self.env)
             self.write_pids()
             bring_up_again(p)
         return None
@@ -168,7 +160,6 @@ class Supervisor:
         t_stop = time.monotonic()
         codes = stop_all([vehicle, rest], STOP_TIMEOUT, STOP_GRACE,
                          {'recorder': RECORDER_STOP_TIMEOUT})
-        self._spawner.shutdown(wait=False)
         stopped = [p for p in self.started if p.stop_time is not None]
         self.say('bringup: stopped ' + ', '.join(f'{p.name} {p.stop_time - t_stop:.2f} s'
                                                  for p in stopped))

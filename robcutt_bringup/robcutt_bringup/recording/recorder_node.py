@@ -18,8 +18,9 @@ Time stamps, as ``ros2 bag record`` (with ``--use-sim-time`` when ``use_sim_time
 true):
 
 * wall clock (``use_sim_time`` false): log_time is the receive time; publish_time is
-  the DDS source timestamp of the sample (rosbag2 Jazzy's send_timestamp), or the
-  receive time when the middleware gives none.
+  the DDS source timestamp of the sample (rosbag2 Jazzy's send_timestamp) with the
+  ``single`` executor; with the ``events`` executor (the default: rclpy's plain raw
+  subscription, whose callback gets no message info) it is the receive time too.
 * sim clock (``use_sim_time`` true): ``/clock`` is recorded too (subscribed at start-up,
   before its publisher exists, so its first message is not missed; reliable, or best
   effort once a best-effort clock publisher shows up); log_time and
@@ -112,6 +113,23 @@ def announced_hash(publishers) -> str | None:
         if text.startswith('RIHS01_'):
             return text
     return None
+
+
+def _events_executor() -> bool:
+    """Return True if this process spins rclpy's EventsExecutor (``$ROBCUTT_EXECUTOR``)."""
+    import os
+    from robcutt_ros.node_main import DEFAULT_EXECUTOR, EXECUTOR_ENV
+    return (os.environ.get(EXECUTOR_ENV) or DEFAULT_EXECUTOR) == 'events'
+
+
+class _Plain:
+    """An rclpy subscription with the ``destroy()`` of a SourcedSubscription."""
+
+    def __init__(self, node, subscription):
+        self._node, self.subscription = node, subscription
+
+    def destroy(self) -> None:
+        self._node.destroy_subscription(self.subscription)
 
 
 def _info(info, key: str):
@@ -248,12 +266,20 @@ class Recorder(Node):
             self._skip(topic, str(exc))
             return
 
-        def on_message(data: bytes, source) -> None:
-            self._record(topic, data, source)
-
         qos = adapted_qos(profiles, self.params.queue_depth)
-        self._subscriptions_by_topic[topic] = SourcedSubscription(
-            self, msg_class, topic, qos, on_message, raw=True)
+        if not self.sim_time and _events_executor():
+            # rclpy's own raw subscription, served by the events executor's C++ loop: it
+            # cannot hand the callback its message info, so publish_time is the receive
+            # time; a SourcedSubscription (below) takes 2-3x the CPU per message
+            def on_bytes(data: bytes) -> None:
+                self._record(topic, data, {})
+            self._subscriptions_by_topic[topic] = _Plain(self, self.create_subscription(
+                msg_class, topic, on_bytes, qos, raw=True))
+        else:
+            def on_message(data: bytes, source) -> None:
+                self._record(topic, data, source)
+            self._subscriptions_by_topic[topic] = SourcedSubscription(
+                self, msg_class, topic, qos, on_message, raw=True)
         self.get_logger().info(
             f'recording {topic} [{type_name}], {qos.reliability.name.lower()}, '
             f'{qos.durability.name.lower()}')
