@@ -88,7 +88,7 @@ class StepRecorder:
 
     def record(self, stamp: int, truth, measurement, fins, applied: int,
                pose_stamp: int | None, command_stamp: int | None, dropped: dict) -> None:
-        """Count the step and publish its record (see robcutt_msgs/StepRecord)."""
+        """Count the step and publish its record, a robcutt_msgs/StepRecord."""
         late = self.count.step(pose_stamp, command_stamp, applied)
         sp = self.setpoints.get(stamp)
         if sp is not None:
