@@ -1,18 +1,19 @@
-"""The launcher's parts, each alone (no node process, no ROS graph): the pre-start
-checks, the run's plan, the supervisor's restart policy and stop flag, the watch's end
-conditions and the summary writer's warnings and exit codes."""
+"""The launcher's parts, each alone (no node process, no ROS graph).
+
+The pre-start checks, the run's plan, the supervisor's restart policy and stop flag, the watch's
+end conditions and the summary writer's warnings and exit codes.
+"""
 import json
 import signal
 import time
 
 import numpy as np
 import pytest
-import yaml
-
 from robcutt_bringup.launch import launch_args, launch_plan, launcher, run_summary, run_watch
 from robcutt_bringup.launch.supervisor import Interrupted, StopRequest, Supervisor
 from robcutt_bringup.run import cli_options as cli
 from robcutt_common import topics
+import yaml
 
 
 def _args(*argv):
@@ -254,9 +255,11 @@ class RecordMonitor:
 
 
 def test_lockstep_end_waits_for_records_the_transport_delivers_late(monkeypatch, tmp_path):
-    """A starved reliable reader gets a lost sample only at the writer's next heartbeat,
-    and nothing after it before: the records go quiet first. The end of a lockstep run
-    waits for the record of every step up to the last one, not only for quiet."""
+    """A starved reliable reader gets a lost sample only at the writer's next heartbeat.
+
+    Until then nothing after it arrives either: the records go quiet first. The end of a
+    lockstep run waits for the record of every step up to the last one, not only for quiet.
+    """
     h = 50_000_000
     monitor = RecordMonitor(tmp_path)
     for k in (0, 1):

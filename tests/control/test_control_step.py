@@ -1,18 +1,17 @@
-"""The per-channel step objects (robcutt_control.channel, robcutt_control.allocation.step):
-freshness, bridging of lost samples, restart after stale input, rate limits, and no
-non-finite value on the output."""
+"""The per-channel step objects (robcutt_control.channel, robcutt_control.allocation.step).
+
+Freshness, bridging of lost samples, restart after stale input, rate limits, and no non-finite
+value on the output.
+"""
 import math
 
 import pytest
-
 from robcutt_bringup import closed_loop
 from robcutt_bringup.scenario import load_scenario
 from robcutt_control.adrc.controllers import DepthADRC, HeadingADRC, SurgeADRC
 from robcutt_control.allocation.allocator import FinAllocator
-from robcutt_control.allocation.step import (INACTIVE, STALE, TRACKING, WATCHDOG,
-                                             AllocationStep)
-from robcutt_control.channel import (ChannelController, ControllerStep, Outcome,
-                                     max_gap_periods)
+from robcutt_control.allocation.step import AllocationStep, INACTIVE, STALE, TRACKING, WATCHDOG
+from robcutt_control.channel import ChannelController, ControllerStep, max_gap_periods, Outcome
 from robcutt_control.pid.controllers import DepthPID, HeadingPID, SurgePID
 
 ALL_PID = [f'{n}_controller.algorithm=pid' for n in ('surge', 'heading', 'depth')]
@@ -33,8 +32,10 @@ T0 = 1_000_000_000                      # first stamp [ns]
 
 
 def _warmed(step_or_ctrl, reference=0.6, rise=0.01):
-    """20 periods of an approach: ``reference`` asked, the output rising ``rise`` per
-    period (depth: 0.6 m and 1 cm)."""
+    """Run 20 periods of an approach.
+
+    ``reference`` asked, the output rising ``rise`` per period (depth: 0.6 m and 1 cm).
+    """
     for k in range(20):
         if isinstance(step_or_ctrl, ControllerStep):
             step_or_ctrl.update(T0 + k * PERIOD_NS, reference, rise * k, T0 + k * PERIOD_NS)
@@ -162,8 +163,8 @@ def test_a_non_finite_input_never_reaches_the_law_or_the_output(reference, measu
 # --- the allocation channel -------------------------------------------------------------
 
 P = STACK.allocation.params
-DF = P.freq_rate_max * P.period            # 2 Hz/s * 0.05 s = 0.1 Hz per period
-DD = P.deflection_rate_max * P.period      # 60 deg/s * 0.05 s = 3 deg per period
+DF = P.freq_rate_max * P.period            # 2.5 Hz/s * 0.05 s = 0.125 Hz per period
+DD = P.deflection_rate_max * P.period      # 120 deg/s * 0.05 s = 6 deg per period
 # full surge, a third of the yaw and half the heave demand [N, N m, N]
 DEMAND = (P.surge_force_max, P.yaw_moment_max / 3.0, P.heave_force_max / 2.0)
 

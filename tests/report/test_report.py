@@ -2,19 +2,18 @@
 import json
 import math
 
+from geometry_msgs.msg import WrenchStamped
 import matplotlib.image
+from nav_msgs.msg import Odometry, Path as PathMsg
 import numpy as np
 import pytest
-from geometry_msgs.msg import WrenchStamped
-from nav_msgs.msg import Odometry, Path as PathMsg
 from rclpy.serialization import serialize_message
-
 from robcutt_bringup.analysis.metrics import summarize
 from robcutt_bringup.recording.bag_writer import BagWriter
 from robcutt_bringup.report import cli
-from robcutt_bringup.report.extract import Series, find_topic, helix_from_msg, load_run
+from robcutt_bringup.report.extract import find_topic, helix_from_msg, load_run, Series
 from robcutt_common import topics
-from robcutt_guidance.helix import LEFT_HANDED, generate_helix
+from robcutt_guidance.helix import generate_helix, LEFT_HANDED
 from robcutt_msgs.msg import FinCommand, GuidanceSetpoint, HelicalPath
 from robcutt_ros import qos
 
@@ -31,7 +30,7 @@ def stamp(msg, ns: int):
 
 
 def synthetic_run():
-    """A vehicle that starts off the helix (paper experiment 2) and converges onto it."""
+    """Synthesize the run of a vehicle that starts off the helix (experiment 2) and converges."""
     res = generate_helix((0.806, 1.138, 0.140), (2.3, 0.9, 0.6), (2.3, 2.0), 1.1, 2,
                          LEFT_HANDED)
     helix = res.helix
@@ -72,8 +71,11 @@ STALE = (17, 18, 19)        # steps whose fins got a safe command from stale inp
 
 
 def write_bag(path, finish: bool = True):
-    """The synthetic run as a bag, with the vehicle's step records; ``finish`` False
-    leaves it as a killed recorder does: every chunk flushed, no index (summary, footer)."""
+    """Write the synthetic run as a bag, with the vehicle's step records.
+
+    ``finish`` False leaves it as a killed recorder does: every chunk flushed, no index
+    (summary, footer).
+    """
     from robcutt_msgs.msg import StepRecord
     res, t, xyz, uvw, efforts, fins, reached = synthetic_run()
     topics = {'helical_path': 'robcutt_msgs/msg/HelicalPath',
@@ -173,8 +175,10 @@ def test_report_figures_and_metrics(bag, tmp_path):
 
 
 def test_report_recovers_a_bag_its_recorder_left_without_an_index(tmp_path, capsys):
-    """A SIGKILLed recorder leaves no summary or footer: the indexed reader refuses the
-    file; the report recovers it in place (every flushed chunk) and says so."""
+    """A SIGKILLed recorder leaves no summary or footer: the indexed reader refuses it.
+
+    The report recovers it in place (every flushed chunk) and says so.
+    """
     from rosbags.highlevel import AnyReader
     from robcutt_bringup.recording.bag_writer import scan
     path = write_bag(tmp_path / 'killed', finish=False)
