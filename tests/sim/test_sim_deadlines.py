@@ -116,8 +116,8 @@ def test_the_step_record_holds_the_last_inputs_and_carries_the_counts():
     rec.record(100 * MS, truth, None, fins, d.APPLIED_COMMAND, None, 0, {})
     first, late, last = node.publisher.sent
     assert first.step == 0 and not first.late and first.command_age == 0.0
-    assert list(first.setpoint) == [1.0, 0.5, 0.2, 0.4] and list(first.effort) == [5.0, 0.1,
-                                                                                  0.2]
+    assert list(first.setpoint) == [1.0, 0.5, 0.2, 0.4]
+    assert list(first.effort) == [5.0, 0.1, 0.2]
     assert math.isnan(first.measured[0]) and list(first.fins) == list(fins.as_tuple())
     assert first.truth[3] == pytest.approx(0.5, abs=1e-15)   # psi through the quaternion
     assert late.late and late.applied == StepRecord.WATCHDOG_STALE
