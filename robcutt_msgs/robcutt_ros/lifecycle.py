@@ -2,8 +2,11 @@
 
 A robcutt node subclasses :class:`ManagedNode` and implements four hooks:
 
-* ``configure()``: declare and validate its parameters (``ParameterBinding``; an invalid
-  value raises ``ValueError``, the transition fails with the reason and the node stays
+* ``__init__``: declare every parameter (:meth:`ManagedNode.declare_parameter_set`, as
+  nav2 declares them at construction), so ``ros2 param list`` shows them all in every
+  state;
+* ``configure()``: validate its parameters (``ParameterBinding.start``; an invalid value
+  raises ``ValueError``, the transition fails with the reason and the node stays
   unconfigured), create its publishers, subscriptions and timers;
 * ``activate()`` / ``deactivate()``: start / stop computing. Subscription and timer
   callbacks made during ``configure()`` only run while the node is active (unless made
@@ -45,16 +48,15 @@ from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
-from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from lifecycle_msgs.srv import ChangeState, GetState
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 
 from robcutt_common import diagnostics, topics
 from robcutt_common.conversions import ns_to_stamp, stamp_to_ns
 from robcutt_ros import time_source
+from robcutt_ros.ros_params import declare_taking_override, ParameterBinding
 
 AUTOSTART = 'autostart'
-RCLError = _rclpy.RCLError
 
 
 def _node_path(info) -> str:
@@ -80,6 +82,7 @@ class ManagedNode(LifecycleNode):
         self._recording: list | None = None     # destroyers of configure()'s entities
         self._teardown: list = []
         self.configure_error: str | None = None
+        self.parameter_bindings: list = []      # every ParameterBinding, declared at construction
         self.declare_parameter(AUTOSTART, True, ParameterDescriptor(
             description='configure and activate at start-up (a standalone ros2 run); the '
             'launcher sets it false and drives the lifecycle transitions', read_only=True))
@@ -91,9 +94,10 @@ class ManagedNode(LifecycleNode):
             if self.time_source == time_source.STAMPS:
                 self.stamp_clock = time_source.StampClock()
         # rclpy lets a transition that is invalid in the current state (a second
-        # `configure`, a re-sent request) raise out of the service callback and end the
-        # process; answer it with success = false instead.
-        service = getattr(self, '_service_change_state', None)
+        # `configure`, a re-sent request) raise out of the service callback (its RCLError,
+        # a RuntimeError) and end the process; answer it with success = false instead.
+        self._get_state = self._lifecycle_service(GetState)
+        service = self._lifecycle_service(ChangeState)
         if service is not None:
             self._on_change_state = service.callback
             service.callback = self._change_state_or_refuse
@@ -103,19 +107,27 @@ class ManagedNode(LifecycleNode):
         self.create_timer(diagnostics.PERIOD, self.publish_diagnostics,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
 
+    def declare_parameter_set(self, cls, prefix: str = '', defaults=None) -> ParameterBinding:
+        """Declare the parameters of dataclass ``cls`` now; ``start()`` them in configure.
+
+        ``defaults``: the values of the node's package file (``ParameterBinding``).
+        """
+        binding = ParameterBinding(self, cls, prefix, defaults)
+        self.parameter_bindings.append(binding)
+        return binding
+
     def _declare_time_source(self) -> str:
         """Declare ``node.time_source``; ValueError naming it for a bad value (exit 2)."""
-        try:
-            value = self.declare_parameter(time_source.PARAMETER, time_source.CLOCK,
-                                           ParameterDescriptor(
-                                               description=time_source.DESCRIPTION,
-                                               additional_constraints='one of '
-                                               f'{list(time_source.TIME_SOURCES)}',
-                                               read_only=True)).value
-        except (InvalidParameterTypeException, InvalidParameterValueException):
-            override = getattr(self, '_parameter_overrides', {}).get(time_source.PARAMETER)
-            value = None if override is None else override.value
-        return time_source.check_time_source(value)
+        param, refused = declare_taking_override(
+            self, time_source.PARAMETER, time_source.CLOCK, ParameterDescriptor(
+                description=time_source.DESCRIPTION,
+                additional_constraints=f'one of {list(time_source.TIME_SOURCES)}',
+                read_only=True))
+        return time_source.check_time_source(param.value if refused is None else refused)
+
+    def _lifecycle_service(self, srv_type):
+        """Return the node's own lifecycle service of type ``srv_type``, or None."""
+        return next((s for s in self.services if s.srv_type is srv_type), None)
 
     # -- time ------------------------------------------------------------------------------
     def now_ns(self) -> int:
@@ -151,7 +163,7 @@ class ManagedNode(LifecycleNode):
     def _change_state_or_refuse(self, request, response):
         try:
             return self._on_change_state(request, response)
-        except RCLError as exc:
+        except RuntimeError as exc:     # rclpy's RCLError: not a transition of this state
             self.get_logger().warning(f'transition {request.transition.id} '
                                       f"'{request.transition.label}' refused in state "
                                       f'{self.lifecycle_state}: {str(exc).splitlines()[0]}')
@@ -161,7 +173,9 @@ class ManagedNode(LifecycleNode):
     # -- diagnostics ---------------------------------------------------------------------
     @property
     def lifecycle_state(self) -> str:
-        return self._state_machine.current_state[1]
+        """Return the label of the current state: the node's own ``get_state`` answer."""
+        response = self._get_state.callback(GetState.Request(), GetState.Response())
+        return response.current_state.label
 
     def note_input(self, msg) -> int:
         """Return the header stamp [ns] of input ``msg``, and note it (:meth:`note_stamp`)."""
@@ -361,7 +375,6 @@ class ManagedNode(LifecycleNode):
             self.get_logger().info('unconfigured: waiting for lifecycle transitions')
             return
         self.configure_error = None
-        self.trigger_configure()
-        if self._state_machine.current_state[1] != 'inactive':
+        if self.trigger_configure() != TransitionCallbackReturn.SUCCESS:
             raise ValueError(self.configure_error or 'configure failed')
         self.trigger_activate()

@@ -1,13 +1,15 @@
 """Declare a parameter dataclass (``robcutt_common.spec``) as ROS 2 parameters.
 
 One ROS parameter per leaf field, named with dots for nested sets (``plant.m11``),
-with a ``ParameterDescriptor`` carrying the field's description, unit and range.
-Values from ``--params-file`` override the dataclass defaults at declaration.
+with a ``ParameterDescriptor`` carrying the field's description, unit and range, all
+declared when the node is built, with the values of the node's package file (its only
+defaults) under those of ``--params-file`` and ``-p``.
 
-Changes through ``set_parameters`` are validated by building a new dataclass from the
-current values plus the change: an invalid change is rejected with the dataclass'
-reason and the old value stays. Invalid values at start-up raise ``ValueError``, so a
-node refuses to start with a clear message.
+Configure builds the dataclass from the declared values: an invalid value raises
+``ValueError`` with the dataclass' reason, so the transition fails (a standalone node
+exits 2) and says why. From then on each ``set_parameters`` change is validated by
+building a new dataclass from the current values plus the change: an invalid change is
+rejected with the dataclass' reason and the old value stays.
 """
 from __future__ import annotations
 
@@ -18,7 +20,8 @@ from typing import Any, Callable
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.exceptions import InvalidParameterValueException
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.parameter import Parameter
 
 from robcutt_common.spec import (field_doc, flatten, from_mapping, leaf_fields, to_mapping,
                                  unflatten)
@@ -78,65 +81,103 @@ def _ros_value(value: Any) -> Any:
     return value
 
 
-class ParameterBinding:
-    """Keeps a node's parameters and a frozen parameter dataclass in step.
+def declare_taking_override(node, name: str, default: Any, descriptor: ParameterDescriptor):
+    """Declare ``name``; return (its parameter, the override its descriptor refused, or None).
 
-    ``binding.value`` is the current, valid dataclass. ``on_change(new)`` is called
-    after an accepted change. ``defaults`` (an instance of ``cls``) replaces the
-    dataclass defaults, e.g. a channel's Table I row. ``check(candidate)`` may raise
-    ``ValueError`` to reject a change that is valid alone but not with the node's state
-    (e.g. a lookahead against the current helix); the old value stays.
+    An override of ``--params-file`` or ``-p`` that the descriptor refuses (out of its range,
+    of another type) does not raise: the parameter is declared with ``default`` and the
+    override is returned, for the caller to report in its own words. Public rclpy API only:
+    the override is read by declaring the parameter without constraints, then the
+    descriptor is applied with ``default`` as the value that complies.
+    """
+    try:
+        return node.declare_parameter(name, default, descriptor), None
+    except (InvalidParameterValueException, InvalidParameterTypeException):
+        pass
+    given = node.declare_parameter(name, default, ParameterDescriptor(dynamic_typing=True))
+    descriptor.type = Parameter.Type.from_parameter_value(default).value
+    node.set_descriptor(name, descriptor, Parameter(name, value=default).get_parameter_value())
+    return node.get_parameter(name), _from_ros(given.value)
+
+
+class ParameterBinding:
+    """Declares a parameter dataclass as a node's parameters, then keeps the two in step.
+
+    Construction (in the node's ``__init__``, as nav2 does) declares every parameter, with
+    the values of ``defaults`` (an instance of ``cls``: the package file's, e.g. a
+    channel's Table I row) under the overrides of ``--params-file`` and ``-p``. An override
+    the descriptor refuses is kept aside with its reason; :meth:`start` fails with it
+    until the parameter is set again.
+
+    :meth:`start` (in ``configure``) builds ``binding.value``, the current valid dataclass,
+    from the declared values (``ValueError`` with the dataclass' reason), and from then on
+    validates each change: ``on_change(new)`` is called after an accepted one, and
+    ``check(candidate)`` may raise ``ValueError`` to reject a change that is valid alone
+    but not with the node's state (e.g. a lookahead against the current helix); the old
+    value stays. A managed node stops following the changes on cleanup (:meth:`close`).
     """
 
-    def __init__(self, node, cls, prefix: str = '',
-                 on_change: Callable[[Any], None] | None = None, defaults: Any = None,
-                 check: Callable[[Any], None] | None = None):
+    def __init__(self, node, cls, prefix: str = '', defaults: Any = None):
         self._node = node
-        self._check = check
         self._cls = cls
         self._prefix = prefix
-        self._on_change = on_change
         self._fields = leaf_fields(cls)
-        defaults = flatten(to_mapping(cls() if defaults is None else defaults))
-        declared = {}
+        self._defaults = flatten(to_mapping(cls() if defaults is None else defaults))
+        self.refused: dict = {}      # name -> why its override was refused at declaration
         for name, f in self._fields.items():
-            default = _ros_value(defaults[name])
-            if node.has_parameter(prefix + name):    # a managed node configured again
-                param = node.get_parameter(prefix + name)
-            else:
-                try:
-                    param = node.declare_parameter(prefix + name, default,
-                                                   _descriptor(f, default))
-                except InvalidParameterValueException as exc:
-                    # an override outside the descriptor's range: say why in the
-                    # dataclass' words (field, value, unit, bound), not rclpy's
-                    raise ValueError(self._reason(node, name, defaults) or str(exc)) from None
-            declared[name] = _from_ros(param.value)
-        # Invalid start-up values: raise with the dataclass' reason.
-        self.value = from_mapping(cls, unflatten(declared))
+            default = _ros_value(self._defaults[name])
+            _, given = declare_taking_override(node, prefix + name, default,
+                                               _descriptor(f, default))
+            if given is not None:
+                self.refused[name] = self._reason(name, given)
+        if self.refused:
+            node.add_post_set_parameters_callback(self._forget_refused)
+        self.value = None
+        self._on_change = self._check = self._pending = None
+        self._flat: dict = {}
+
+    def start(self, on_change: Callable[[Any], None] | None = None,
+              check: Callable[[Any], None] | None = None):
+        """Build and return the parameter set from the declared values; follow changes.
+
+        Raises ``ValueError`` with the reason of an invalid value (a refused override
+        first), so that ``configure`` fails and says why.
+        """
+        if self.refused:
+            raise ValueError('; '.join(self.refused.values()))
+        declared = {name: _from_ros(self._node.get_parameter(self._prefix + name).value)
+                    for name in self._fields}
+        self.value = from_mapping(self._cls, unflatten(declared))
         self._flat = flatten(to_mapping(self.value))
-        node.add_on_set_parameters_callback(self._on_set)
-        node.add_post_set_parameters_callback(self._post_set)
-        self._pending = None
-        if hasattr(node, 'track'):      # a managed node removes the callbacks on cleanup
-            node.track(self.close)
+        self._on_change, self._check, self._pending = on_change, check, None
+        self._node.add_on_set_parameters_callback(self._on_set)
+        self._node.add_post_set_parameters_callback(self._post_set)
+        if hasattr(self._node, 'track'):    # a managed node removes the callbacks on cleanup
+            self._node.track(self.close)
+        return self.value
 
     def close(self) -> None:
         """Stop following the node's parameters (they stay declared)."""
         self._node.remove_on_set_parameters_callback(self._on_set)
         self._node.remove_post_set_parameters_callback(self._post_set)
 
-    def _reason(self, node, name: str, defaults: dict) -> str | None:
-        override = getattr(node, '_parameter_overrides', {}).get(self._prefix + name)
-        if override is None:
-            return None
-        flat = dict(defaults)
-        flat[name] = _from_ros(override.value)
+    def _reason(self, name: str, given: Any) -> str:
+        """Why override ``given`` of ``name`` was refused, in the dataclass' words."""
+        flat = dict(self._defaults)
+        flat[name] = given
         try:
             from_mapping(self._cls, unflatten(flat))
         except (ValueError, TypeError) as exc:
             return str(exc)
-        return None
+        kind = type(self._defaults[name]).__name__
+        return (f'{self._cls.__name__}.{name} = {given!r}: refused by its descriptor '
+                f'(a {kind} parameter: {field_doc(self._fields[name])})')
+
+    def _forget_refused(self, params) -> None:
+        """A refused override set again (``ros2 param set``): the next configure reads it."""
+        for p in params:
+            if p.name.startswith(self._prefix):
+                self.refused.pop(p.name[len(self._prefix):], None)
 
     def _on_set(self, params) -> SetParametersResult:
         changes = {p.name[len(self._prefix):]: _from_ros(p.value) for p in params

@@ -69,6 +69,7 @@ def two_contexts():
     ns = f'descr_{time.monotonic_ns()}'
     server = rclpy.create_node('guidance', namespace=ns, context=contexts[0])
     binding = ParameterBinding(server, LosParams, defaults=los_defaults())
+    binding.start()
     client = rclpy.create_node('param_cli', context=contexts[1])
     executors = []
     for node, c in ((server, contexts[0]), (client, contexts[1])):
@@ -128,8 +129,38 @@ def test_the_ranges_are_enforced_and_the_edge_of_an_open_bound_by_the_dataclass(
     assert result.successful and binding.value.lookahead == 0.45
 
 
-def test_an_override_outside_the_range_names_the_field_in_the_dataclass_words(context):
+@pytest.mark.parametrize('override, reason', [
+    (-0.3, r'LosParams.lookahead = -0.3 m: must be > 0.0 m'),
+    ('far', r"LosParams.lookahead = 'far': must be a number"),
+    (1, r"LosParams.lookahead = 1: refused by its descriptor \(a float parameter"),
+], ids=['out-of-range', 'string', 'integer'])
+def test_an_override_the_descriptor_refuses_fails_start_in_the_dataclass_words(context,
+                                                                             override,
+                                                                             reason):
+    """Declared at construction with the file's value; start (configure) fails with the
+    reason until the parameter is set again."""
     node = rclpy.create_node('g', context=context, parameter_overrides=[
-        Parameter('lookahead', value=-0.3)])
-    with pytest.raises(ValueError, match=r'lookahead = -0.3 m: must be > 0.0 m'):
-        ParameterBinding(node, LosParams, defaults=los_defaults())
+        Parameter('lookahead', value=override)])
+    binding = ParameterBinding(node, LosParams, defaults=los_defaults())
+    assert node.get_parameter('lookahead').value == los_defaults().lookahead
+    (r,) = node.describe_parameter('lookahead').floating_point_range
+    assert (r.from_value, r.to_value) == (0.0, DBL_MAX)      # the descriptor is the field's
+    for _ in range(2):
+        with pytest.raises(ValueError, match=reason):
+            binding.start()
+    assert node.set_parameters([Parameter('lookahead', value=0.35)])[0].successful
+    assert binding.start().lookahead == 0.35
+
+
+def test_every_parameter_is_declared_at_construction_and_configure_adds_none(context):
+    """nav2's rule: ``ros2 param list`` is the same before and after configure."""
+    from robcutt_guidance.nodes.guidance_node import GuidanceNode
+    node = GuidanceNode(context=context, parameter_overrides=[Parameter('autostart',
+                                                                        value=False)])
+    before = sorted(node.get_parameters_by_prefix(''))
+    assert {'lookahead', 'approach', 'integral.gain', 'node.stale_timeout',
+            'node.time_source', 'autostart'} <= set(before)
+    assert len(before) == 4 + 22 + 1           # rclpy's and the lifecycle's, guidance.yaml, node.*
+    node.trigger_configure()
+    assert node.lifecycle_state == 'inactive' and sorted(node.get_parameters_by_prefix('')) == before
+    node.destroy_node()

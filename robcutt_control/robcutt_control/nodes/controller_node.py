@@ -47,7 +47,7 @@ from robcutt_msgs.msg import ControllerState, GuidanceSetpoint
 from robcutt_ros import qos
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.node_main import run_node
-from robcutt_ros.ros_params import log_summary, ParameterBinding
+from robcutt_ros.ros_params import log_summary
 from std_msgs.msg import Bool
 
 
@@ -90,9 +90,9 @@ DEPTH = Channel('depth_controller', 'depth', controller_defaults('depth'), Contr
 class ControllerNode(ManagedNode):
     """The node's lifecycle transitions.
 
-    Configure declares the parameters, builds the controller and makes the publishers; activate
-    restarts the controller from the next measurement (its observer did not see the time it was
-    inactive); cleanup forgets the run.
+    Construction declares the parameters; configure validates them, builds the controller and
+    makes the publishers; activate restarts the controller from the next measurement (its
+    observer did not see the time it was inactive); cleanup forgets the run.
     """
 
     TIME_FROM_STAMPS = True
@@ -100,6 +100,9 @@ class ControllerNode(ManagedNode):
     def __init__(self, channel: Channel, **kwargs):
         super().__init__(channel.node_name, **kwargs)
         self.channel = channel
+        self._param_binding = self.declare_parameter_set(ControllerParams,
+                                                         defaults=channel.defaults)
+        self._settings_binding = self.declare_parameter_set(StaleInputSettings, 'node.')
 
     def activate(self) -> None:
         self.join = StampJoin(('setpoint', 'odometry'), self._compute, self._repeat)
@@ -108,9 +111,8 @@ class ControllerNode(ManagedNode):
 
     def configure(self) -> None:
         channel = self.channel
-        self.params = ParameterBinding(self, ControllerParams, on_change=self._on_params,
-                                       defaults=channel.defaults).value
-        self.settings = ParameterBinding(self, StaleInputSettings, prefix='node.').value
+        self.params = self._param_binding.start(on_change=self._on_params)
+        self.settings = self._settings_binding.start()
         log_summary(self, f'{channel.node_name} parameters', self.params)
         self.step = ControllerStep(make_controller(channel.controller, self.params),
                                    self.settings.stale_timeout)

@@ -40,7 +40,7 @@ from robcutt_msgs.msg import FinCommand
 from robcutt_ros import qos
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.node_main import run_node
-from robcutt_ros.ros_params import log_summary, ParameterBinding
+from robcutt_ros.ros_params import log_summary
 from std_msgs.msg import Bool
 
 
@@ -57,15 +57,19 @@ def fin_command_message(setpoint: FinSetpoint, stamp_ns: int, mode: int) -> FinC
 class FinAllocationNode(ManagedNode):
     """The node's lifecycle transitions.
 
-    Configure declares the parameters, builds the allocator and the rate limiter and makes the
-    publishers; while inactive it sends nothing, so the fin driver's own watchdog applies the safe
-    command; after activation the first command ramps up at the rate limits, as at start-up.
+    Construction declares the parameters; configure validates them, builds the allocator and
+    the rate limiter and makes the publishers; while inactive it sends nothing, so the fin
+    driver's own watchdog applies the safe command; after activation the first command ramps up
+    at the rate limits, as at start-up.
     """
 
     TIME_FROM_STAMPS = True
 
     def __init__(self, **kwargs):
         super().__init__('fin_allocation', **kwargs)
+        self._param_binding = self.declare_parameter_set(AllocationParams,
+                                                         defaults=allocation_defaults())
+        self._settings_binding = self.declare_parameter_set(StaleInputSettings, 'node.')
 
     def activate(self) -> None:
         self.join = StampJoin(('surge', 'heading', 'depth'), self._compute, self._repeat)
@@ -74,9 +78,8 @@ class FinAllocationNode(ManagedNode):
             self.last_command = None
 
     def configure(self) -> None:
-        self.params = ParameterBinding(self, AllocationParams, on_change=self._on_params,
-                                       defaults=allocation_defaults()).value
-        self.settings = ParameterBinding(self, StaleInputSettings, prefix='node.').value
+        self.params = self._param_binding.start(on_change=self._on_params)
+        self.settings = self._settings_binding.start()
         log_summary(self, 'fin allocation parameters', self.params)
         self.step = AllocationStep(self.params, self.settings.stale_timeout)
         self.join = StampJoin(('surge', 'heading', 'depth'), self._compute, self._repeat)

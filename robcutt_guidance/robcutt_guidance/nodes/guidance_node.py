@@ -33,7 +33,7 @@ from robcutt_msgs.msg import GuidanceSetpoint, HelicalPath
 from robcutt_ros import qos
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.node_main import run_node
-from robcutt_ros.ros_params import log_summary, ParameterBinding
+from robcutt_ros.ros_params import log_summary
 
 
 class GuidanceNodeSettings(PoseInputSettings):
@@ -43,8 +43,9 @@ class GuidanceNodeSettings(PoseInputSettings):
 class GuidanceNode(ManagedNode):
     """The node's lifecycle transitions.
 
-    Configure declares the parameters and makes the publisher; the helix is taken in every
-    configured state, poses only while active; cleanup forgets the helix and the progress.
+    Construction declares the parameters; configure validates them and makes the publisher; the
+    helix is taken in every configured state, poses only while active; cleanup forgets the
+    helix and the progress.
     """
 
     TASK = 'LOS guidance'
@@ -52,6 +53,9 @@ class GuidanceNode(ManagedNode):
 
     def __init__(self, **kwargs):
         super().__init__('guidance', **kwargs)
+        self._param_binding = self.declare_parameter_set(GuidanceParams,
+                                                         defaults=guidance_defaults())
+        self._settings_binding = self.declare_parameter_set(GuidanceNodeSettings, 'node.')
         self.cleanup()
 
     def cleanup(self) -> None:
@@ -76,10 +80,9 @@ class GuidanceNode(ManagedNode):
                              'target reached': sp.target_reached, 'fallback': sp.fallback})
 
     def configure(self) -> None:
-        self.params = ParameterBinding(self, GuidanceParams, on_change=self._on_params,
-                                       check=self._check_params,
-                                       defaults=guidance_defaults()).value
-        self.settings = ParameterBinding(self, GuidanceNodeSettings, prefix='node.').value
+        self.params = self._param_binding.start(on_change=self._on_params,
+                                                check=self._check_params)
+        self.settings = self._settings_binding.start()
         log_summary(self, 'guidance parameters', self.params)
         self.pub = self.create_publisher(GuidanceSetpoint, topics.SETPOINT, qos.CONTROL)
         self.create_subscription(HelicalPath, topics.HELICAL_PATH, self._on_path, qos.LATCHED,

@@ -33,7 +33,7 @@ from robcutt_msgs.msg import GuidanceSetpoint, HelicalPath
 from robcutt_ros import qos, time_source
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.node_main import command_line, run_node
-from robcutt_ros.ros_params import log_summary, ParameterBinding
+from robcutt_ros.ros_params import log_summary
 from visualization_msgs.msg import Marker, MarkerArray
 
 _KINDS = {markers.LINE_STRIP: Marker.LINE_STRIP, markers.SPHERE: Marker.SPHERE,
@@ -78,8 +78,8 @@ def marker_array(shapes, header, clear_first: bool = False) -> MarkerArray:
 class MarkersNode(ManagedNode):
     """The node's lifecycle transitions.
 
-    Configure declares the parameters and makes the publishers; the helix is kept in every
-    configured state and drawn while active.
+    Construction declares the parameters; configure validates them and makes the publishers;
+    the helix is kept in every configured state and drawn while active.
     """
 
     TASK = 'RViz markers'
@@ -87,11 +87,12 @@ class MarkersNode(ManagedNode):
 
     def __init__(self, **kwargs):
         super().__init__('markers', **kwargs)
+        self._param_binding = self.declare_parameter_set(markers.MarkerParams,
+                                                         defaults=marker_defaults())
         self.helix_msg: HelicalPath | None = None
 
     def configure(self) -> None:
-        self.params = ParameterBinding(self, markers.MarkerParams, on_change=self._on_params,
-                                       defaults=marker_defaults()).value
+        self.params = self._param_binding.start(on_change=self._on_params)
         log_summary(self, 'marker parameters', self.params)
         self.pub_path = self.create_publisher(MarkerArray, topics.MARKERS_PATH, qos.LATCHED)
         self.pub_state = self.create_publisher(MarkerArray, topics.MARKERS_STATE, qos.CONTROL)

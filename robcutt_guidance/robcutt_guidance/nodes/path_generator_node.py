@@ -45,7 +45,7 @@ from robcutt_msgs.msg import GuidanceSetpoint, HelicalPath
 from robcutt_ros import qos
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.node_main import run_node
-from robcutt_ros.ros_params import log_summary, ParameterBinding
+from robcutt_ros.ros_params import log_summary
 from std_msgs.msg import Bool, String
 
 _REASON_CODE = {REACHED: FollowHelix.Result.REASON_REACHED,
@@ -75,14 +75,18 @@ class PathGeneratorNodeSettings(PoseInputSettings):
 class PathGeneratorNode(ManagedNode):
     """The node's lifecycle transitions.
 
-    Configure declares the parameters and makes the publishers and the action server; activate
-    publishes the helix from the parameters (unless it waits for the first pose) and accepts goals;
-    deactivate ends the running goal (reason SHUTDOWN) and publishes ``mission/active`` false, so
+    Construction declares the parameters; configure validates them and makes the publishers and
+    the action server; activate publishes the helix from the parameters (unless it waits for the
+    first pose) and accepts goals; deactivate ends the running goal (reason SHUTDOWN) and publishes ``mission/active`` false, so
     the fins go to the safe command.
     """
 
     def __init__(self, **kwargs):
         super().__init__('path_generator', **kwargs)
+        self._binding = self.declare_parameter_set(PathGeneratorParams,
+                                                   defaults=path_generator_defaults())
+        self._landing_binding = self.declare_parameter_set(LandingRule, 'mission.')
+        self._settings_binding = self.declare_parameter_set(PathGeneratorNodeSettings, 'node.')
         self._reset()
 
     def _reset(self) -> None:
@@ -97,11 +101,9 @@ class PathGeneratorNode(ManagedNode):
         self.goals_accepted = self.goals_rejected = 0
 
     def configure(self) -> None:
-        self._binding = ParameterBinding(self, PathGeneratorParams, on_change=self._on_params,
-                                         defaults=path_generator_defaults())
-        self.params = self._binding.value
-        self.landing = ParameterBinding(self, LandingRule, prefix='mission.').value
-        self.settings = ParameterBinding(self, PathGeneratorNodeSettings, prefix='node.').value
+        self.params = self._binding.start(on_change=self._on_params)
+        self.landing = self._landing_binding.start()
+        self.settings = self._settings_binding.start()
         log_summary(self, 'path generator parameters', self.params)
         self.pub_helix = self.create_publisher(HelicalPath, topics.HELICAL_PATH, qos.LATCHED)
         self.pub_path = self.create_publisher(Path, topics.PATH, qos.LATCHED)

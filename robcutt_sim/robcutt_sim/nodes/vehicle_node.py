@@ -67,7 +67,7 @@ from robcutt_ros import qos
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.message_source import node_path, PublisherGuard, resolve_node
 from robcutt_ros.node_main import arm_stop_deadline, run_node
-from robcutt_ros.ros_params import log_summary, ParameterBinding
+from robcutt_ros.ros_params import log_summary
 from robcutt_sim.defaults import vehicle_defaults
 from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
 from robcutt_sim.watchdog import select_command
@@ -137,15 +137,20 @@ OUTPUTS = (topics.POSE, topics.ODOMETRY, topics.GROUND_TRUTH, topics.APPLIED_WRE
 class VehicleNode(ManagedNode):
     """The node's lifecycle transitions.
 
-    Configure declares the parameters, builds the simulated vehicle and makes the publishers; the
-    plant steps only while active. Deactivate drops the last fin command, so the fin driver applies
-    the safe command (zero frequency, neutral deflection) from then on: fins move only on a command
-    received while active. The simulated plant is paused while inactive (sim time stands still).
+    Construction declares the parameters; configure validates them, builds the simulated
+    vehicle and makes the publishers; the plant steps only while active. Deactivate drops the
+    last fin command, so the fin driver applies the safe command (zero frequency, neutral
+    deflection) from then on: fins move only on a command received while active. The simulated
+    plant is paused while inactive (sim time stands still).
     """
 
     def __init__(self, **kwargs):
         super().__init__('vehicle', **kwargs)
         self.fins_safe = True       # the fin driver applies the safe command
+        self._param_binding = self.declare_parameter_set(VehicleParams,
+                                                         defaults=vehicle_defaults())
+        self._settings_binding = self.declare_parameter_set(
+            VehicleNodeSettings, 'node.', defaults=node_settings_defaults())
 
     TASK = 'simulated vehicle and fin driver'
 
@@ -165,9 +170,8 @@ class VehicleNode(ManagedNode):
         self.get_logger().info('inactive: the fins hold the safe command')
 
     def configure(self) -> None:
-        self._params = ParameterBinding(self, VehicleParams, defaults=vehicle_defaults()).value
-        self.settings = ParameterBinding(self, VehicleNodeSettings, prefix='node.',
-                                         defaults=node_settings_defaults()).value
+        self._params = self._param_binding.start()
+        self.settings = self._settings_binding.start()
         log_summary(self, 'vehicle parameters', self._params)
         log_summary(self, 'vehicle node settings', self.settings)
         self.vehicle = SimulatedVehicle(self._params, self.settings.seed)
