@@ -3,7 +3,8 @@
 rclpy (Jazzy) gives a subscription callback the message info without the publisher's
 GID, although rmw takes it with every message (``rmw_message_info_t.publisher_gid``).
 :class:`SourcedSubscription` takes the serialized message through rcl itself
-(``rcl_take_serialized_message``, via ctypes on rclpy's own subscription handle) and
+(``rcl_take_serialized_message``, via ctypes on rclpy's own subscription handle, which
+``robcutt_ros.rclpy_private`` holds: rclpy's private API lives there alone) and
 calls ``callback(msg, source)`` with a :class:`Source`: the publisher's GID and its
 sequence number. :class:`PublisherDirectory` maps a GID to the node that owns that
 publisher (from ``get_publishers_info_by_topic``, whose ``endpoint_gid`` is the same
@@ -21,11 +22,12 @@ import functools
 import math
 import time
 
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
 from rclpy.type_support import check_is_valid_msg_type
 from rclpy.waitable import NumberOfEntities, Waitable
+
+from robcutt_ros.rclpy_private import RawSubscription
 
 GID_SIZE = 16               # RMW_GID_STORAGE_SIZE in Jazzy's rmw/types.h
 RCL_RET_OK = 0
@@ -108,10 +110,8 @@ class SourcedSubscription(Waitable):
         super().__init__(callback_group or node.default_callback_group)
         self._node, self.msg_type, self.callback = node, msg_type, callback
         check_is_valid_msg_type(msg_type)       # imports the type support if needed
-        with node.handle:
-            self.handle = _rclpy.Subscription(node.handle, msg_type, topic,
-                                              qos_profile.get_c_qos_profile())
-        self.topic_name = self.handle.get_topic_name()
+        self.handle = RawSubscription(node, msg_type, topic, qos_profile)
+        self.topic_name = self.handle.topic_name
         self._rcl, rcutils = _libs()
         self._buffer = _Uint8Array()
         allocator = rcutils.rcutils_get_default_allocator()
@@ -134,10 +134,10 @@ class SourcedSubscription(Waitable):
         return NumberOfEntities(num_subs=1)
 
     def add_to_wait_set(self, wait_set) -> None:
-        self._index = wait_set.add_subscription(self.handle)
+        self._index = self.handle.add_to(wait_set)
 
     def is_ready(self, wait_set) -> bool:
-        return self._index is not None and wait_set.is_ready('subscription', self._index)
+        return self._index is not None and self.handle.is_ready(wait_set, self._index)
 
     def take_data(self):
         """One message and its source, or None if none is waiting."""
@@ -162,12 +162,11 @@ class SourcedSubscription(Waitable):
     # -- graph and life -----------------------------------------------------------------
     def get_publisher_count(self) -> int:
         """Return the number of publishers matched with this subscription."""
-        with self.handle:
-            return self.handle.get_publisher_count()
+        return self.handle.publisher_count()
 
     def destroy(self) -> None:
         self._node.remove_waitable(self)
-        self.handle.destroy_when_not_in_use()
+        self.handle.destroy()
         if self._buffer.buffer:
             self._fini(ctypes.byref(self._buffer))
 

@@ -31,7 +31,6 @@ import math
 from geometry_msgs.msg import PointStamped, PoseStamped
 from nav_msgs.msg import Path
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from robcutt_common import topics
 from robcutt_common.conversions import stamp_to_ns
 from robcutt_guidance.defaults import path_generator_defaults
@@ -45,6 +44,7 @@ from robcutt_msgs.msg import GuidanceSetpoint, HelicalPath
 from robcutt_ros import qos
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.node_main import run_node
+from robcutt_ros.rclpy_private import mark_executing
 from robcutt_ros.ros_params import log_summary
 from std_msgs.msg import Bool, String
 
@@ -217,7 +217,7 @@ class PathGeneratorNode(ManagedNode):
             return
         # EXECUTING now; the execute callback runs when the mission ends (see
         # _execute_now), so no coroutine waits on the executor meanwhile.
-        handle._update_state(_rclpy.GoalEvent.EXECUTE)
+        mark_executing(handle)
         self.start_mission(handle, params, surge,
                            f'FollowHelix goal {_xyz(goal.target.point)}')
 
