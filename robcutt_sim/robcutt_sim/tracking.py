@@ -19,7 +19,8 @@ simulator reproduces that pipeline rather than handing out perfect velocities:
    widens the gap), optionally low-passed by a first-order filter of time constant
    ``velocity_filter_time_constant`` (0 disables it), then rotated into the body frame with
    the measured heading: u = x' cos psi + y' sin psi, v = -x' sin psi + y' cos psi, w = z',
-   r = psi'.  Unfiltered, the std of u is about sqrt(2) sigma_xy / h.
+   r = psi'.  Unfiltered, the std of u is about sqrt(2) sigma_xy / h; filtered, it follows
+   from the filter (``Measurement.rate_noise_gain``, :func:`odometry_covariance`).
 5. **Injected faults** (optional, :mod:`robcutt_sim.faults`): ``measure(t, faults)`` adds the
    faults of that sample (extra dropouts, extra latency, burst noise, a frozen tracker) on top
    of the above, after this object's own random draws, so its stream stays the same.
@@ -91,6 +92,53 @@ class Measurement:
     position_valid: bool  # pose fields hold a sample
     velocity_valid: bool  # velocity fields hold a difference (false on the first sample)
     latency: float        # age of the pose at delivery [s]
+    # Var(rate) / sigma^2 of each differentiated (and filtered) rate [1/s^2]: a rate of a
+    # coordinate with noise std sigma has variance sigma^2 * rate_noise_gain (0 if invalid)
+    rate_noise_gain: float
+
+
+# Variance of what the tracker does not measure: roll, pitch (the 4-DOF model of eq. 1
+# takes them as 0) and their rates [rad^2, (rad/s)^2]; large, so a fusing filter ignores
+# them (the convention of robot_localization for an unmeasured axis)
+UNMEASURED_VARIANCE = 1.0e6
+
+
+def rate_noise_step(gain: float, latest: float, gap: float, a: float) -> tuple:
+    """One sample of the noise of a differentiated, first-order filtered coordinate.
+
+    The rate is r_k = (1 - a) r_(k-1) + a (n_k - n_(k-1)) / gap for white noise n of unit
+    variance; ``gain`` is Var(r_(k-1)), ``latest`` its coefficient on n_(k-1) (0, 0 after a
+    restart; a = 1: the plain difference). Returns (Var(r_k), its coefficient on n_k);
+    constant gap and a converge to 2 a^2 / ((2 - a) gap^2) (doc/nodes-and-topics.md).
+    """
+    on_previous = (1.0 - a) * latest - a / gap
+    older = (1.0 - a) ** 2 * (gain - latest ** 2)
+    return (a / gap) ** 2 + on_previous ** 2 + older, a / gap
+
+
+def _diagonal(values) -> tuple:
+    out = [0.0] * 36
+    for i, v in enumerate(values):
+        out[7 * i] = float(v)
+    return tuple(out)
+
+
+def odometry_covariance(p: TrackingParams, m: Measurement) -> tuple:
+    """Return the (pose, twist) covariances of sample ``m``, each a row-major 6 x 6 tuple.
+
+    Pose (earth frame; x, y, z, roll, pitch, yaw): sigma_xy^2, sigma_xy^2, sigma_z^2,
+    unmeasured, unmeasured, sigma_psi^2. Twist (body frame; u, v, w, p, q, r): the same
+    sigmas times ``m.rate_noise_gain`` (u and v: sigma_xy, the position noise being the same
+    in x and y), p and q unmeasured; all unmeasured when the velocity is not valid. The
+    configured noise only: outliers and injected faults are not in it.
+    """
+    pose = _diagonal((p.sigma_xy ** 2, p.sigma_xy ** 2, p.sigma_z ** 2, UNMEASURED_VARIANCE,
+                      UNMEASURED_VARIANCE, p.sigma_psi ** 2))
+    if not m.velocity_valid:
+        return pose, _diagonal((UNMEASURED_VARIANCE,) * 6)
+    g = m.rate_noise_gain
+    return pose, _diagonal((p.sigma_xy ** 2 * g, p.sigma_xy ** 2 * g, p.sigma_z ** 2 * g,
+                            UNMEASURED_VARIANCE, UNMEASURED_VARIANCE, p.sigma_psi ** 2 * g))
 
 
 class TrackingSystem:
@@ -112,6 +160,7 @@ class TrackingSystem:
         self._poses.clear()
         self._prev = None            # (stamp, x, y, z, psi_unwrapped) of last delivered sample
         self._rate = None            # filtered earth-frame rates (x', y', z', psi')
+        self._rate_noise = (0.0, 0.0)   # rate_noise_step's (gain, latest) of self._rate
         self._burst_until = -math.inf
         self._last_t = None
         self._last_result = None
@@ -235,11 +284,15 @@ class TrackingSystem:
             raw = np.array([(x - x0) / gap, (y - y0) / gap, (z - z0) / gap,
                             wrap_to_pi(psi_wrapped - psi0) / gap])
             tc = p.velocity_filter_time_constant
+            a = 1.0
             if tc > 0.0 and self._rate is not None:
-                rate = self._rate + (1.0 - math.exp(-gap / tc)) * (raw - self._rate)
+                a = 1.0 - math.exp(-gap / tc)
+                rate = self._rate + a * (raw - self._rate)
             else:
                 rate = raw
+                self._rate_noise = (0.0, 0.0)
             self._rate = rate
+            self._rate_noise = rate_noise_step(*self._rate_noise, gap, a)
             velocity_valid = True
         else:
             self._rate = None
@@ -250,4 +303,5 @@ class TrackingSystem:
         return Measurement(stamp=float(t), x=float(x), y=float(y), z=float(z),
                            psi=float(psi_wrapped), u=float(u), v=float(v), w=float(rate[2]),
                            r=float(rate[3]), position_valid=True,
-                           velocity_valid=velocity_valid, latency=latency)
+                           velocity_valid=velocity_valid, latency=latency,
+                           rate_noise_gain=self._rate_noise[0] if velocity_valid else 0.0)

@@ -22,6 +22,7 @@ from robcutt_guidance.los import LosGuidance
 from robcutt_msgs.msg import ControllerState, FinCommand, GuidanceSetpoint, HelicalPath
 from robcutt_ros import qos
 from robcutt_sim.defaults import vehicle_defaults
+from robcutt_sim.tracking import odometry_covariance
 from robcutt_sim.vehicle import SimulatedVehicle
 
 pytestmark = pytest.mark.graph
@@ -187,9 +188,13 @@ def test_vehicle_node_lockstep_equals_simulated_vehicle(probe, tmp_path):
                       {'node': {'clock_mode': 'lockstep', 'seed': 9, 'max_steps': 60,
                                 'fin_command_publishers': '/test_probe'}}, tmp_path)
     node = probe.node
-    poses, clocks = {}, []
+    poses, clocks, odometry = {}, [], {}
     cmd_pub = node.create_publisher(FinCommand, f'/{ns}/{topics.FIN_COMMAND}', qos.CONTROL)
     commands = [FinSetpoint(0.8 + 0.01 * k, 0.6, 0.5236, 0.6981, 0.1) for k in range(61)]
+    node.create_subscription(Odometry, f'/{ns}/{topics.ODOMETRY}',
+                             lambda m: odometry.setdefault(stamp_to_ns(m.header.stamp.sec,
+                                                                       m.header.stamp.nanosec),
+                                                           m), qos.CONTROL)
 
     def on_pose(msg):
         stamp = stamp_to_ns(msg.header.stamp.sec, msg.header.stamp.nanosec)
@@ -225,6 +230,12 @@ def test_vehicle_node_lockstep_equals_simulated_vehicle(probe, tmp_path):
         assert (p.position.x, p.position.y, p.position.z) == (m.x, m.y, m.z)
         q = p.orientation
         assert quaternion_to_yaw(q.x, q.y, q.z, q.w) == pytest.approx(m.psi, abs=1e-12)
+        if stamp in odometry:       # the covariances of the tracker's noise, sample by sample
+            pose_cov, twist_cov = odometry_covariance(vehicle.params.tracking, m)
+            assert tuple(odometry[stamp].pose.covariance) == pose_cov
+            assert tuple(odometry[stamp].twist.covariance) == twist_cov
+    assert len(odometry) >= 0.9 * len(expected)
+    assert odometry[max(odometry)].twist.covariance[0] > 0.0     # a filtered difference
     assert clocks and clocks[0].clock.sec == 0
 
 

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from robcutt_sim.defaults import vehicle_section
-from robcutt_sim.tracking import TrackingSystem
+from robcutt_sim.tracking import (odometry_covariance, rate_noise_step, TrackingSystem,
+                                  UNMEASURED_VARIANCE)
 
 # The tracking mechanics on fixed numbers (7 mm, 3 mm, 1.5 deg, 75 ms, 0.3 s velocity filter),
 # not the calibrated defaults of config/vehicle.yaml.
@@ -136,3 +137,50 @@ def test_same_time_gives_same_sample_and_order_is_enforced():
         trk.measure(0.1)
     with pytest.raises(ValueError, match='history_length'):
         vehicle_section('tracking', latency=3.0)
+
+
+# --- the odometry's covariances (odometry_covariance) ---------------------------------
+
+@pytest.mark.parametrize('tc', [0.0, 0.1, 0.3],
+                         ids=['plain-difference', 'filter-0.1s', 'filter-0.3s'])
+def test_the_rate_variance_is_the_filter_s_and_matches_the_sample_variance(tc):
+    """A still vehicle: every rate is noise, whose sample variance the gain predicts."""
+    params = dataclasses.replace(TP, dropout_probability=0.0, velocity_filter_time_constant=tc)
+    _, out = _run(params, 20000, seed=3, substeps=1, u=0.0, w=0.0)
+    ms = [m for _, m in out[1:]]
+    a = 1.0 - math.exp(-H / tc) if tc > 0.0 else 1.0
+    stationary = 2.0 * a * a / ((2.0 - a) * H * H)     # [1/s^2]
+    assert ms[0].rate_noise_gain == pytest.approx(2.0 / H ** 2)       # the first difference
+    assert ms[-1].rate_noise_gain == pytest.approx(stationary, rel=1e-9)
+    w = np.array([m.w for m in ms[200:]])              # heave rate: noise of sigma_z only
+    psi_rate = np.array([m.r for m in ms[200:]])
+    assert w.var() == pytest.approx(TP.sigma_z ** 2 * stationary, rel=0.1)
+    assert psi_rate.var() == pytest.approx(TP.sigma_psi ** 2 * stationary, rel=0.1)
+    pose, twist = odometry_covariance(params, ms[-1])
+    assert np.diag(np.reshape(twist, (6, 6)))[[0, 1, 2, 5]] == pytest.approx(
+        np.array([TP.sigma_xy, TP.sigma_xy, TP.sigma_z, TP.sigma_psi]) ** 2 * stationary)
+
+
+def test_the_pose_covariance_is_the_configured_noise_and_roll_pitch_are_unmeasured():
+    _, out = _run(dataclasses.replace(TP, dropout_probability=0.0), 3, substeps=1)
+    first, later = out[0][1], out[2][1]
+    pose, twist = odometry_covariance(TP, later)
+    cov = np.reshape(pose, (6, 6))
+    assert np.count_nonzero(cov - np.diag(np.diag(cov))) == 0     # independent axes
+    assert np.diag(cov) == pytest.approx([0.007 ** 2, 0.007 ** 2, 0.003 ** 2,
+                                          UNMEASURED_VARIANCE, UNMEASURED_VARIANCE,
+                                          math.radians(1.5) ** 2])
+    assert np.diag(np.reshape(twist, (6, 6)))[3:5] == pytest.approx([UNMEASURED_VARIANCE] * 2)
+    assert not first.velocity_valid and first.rate_noise_gain == 0.0
+    _, twist = odometry_covariance(TP, first)           # no difference yet: nothing known
+    assert np.diag(np.reshape(twist, (6, 6))) == pytest.approx([UNMEASURED_VARIANCE] * 6)
+
+
+def test_a_wider_gap_after_a_dropout_lowers_the_rate_variance_by_the_recursion():
+    gain, latest = rate_noise_step(0.0, 0.0, H, 1.0)
+    assert (gain, latest) == pytest.approx((2.0 / H ** 2, 1.0 / H))
+    a = 1.0 - math.exp(-2 * H / 0.3)                       # one sample lost: gap 2 h
+    after = rate_noise_step(gain, latest, 2 * H, a)
+    # r = (1 - a) (n1 - n0) / h + a (n2 - n1) / (2 h): the coefficients of n0, n1, n2
+    coefficients = [-(1 - a) / H, (1 - a) / H - a / (2 * H), a / (2 * H)]
+    assert after == pytest.approx((sum(c * c for c in coefficients), a / (2 * H)))

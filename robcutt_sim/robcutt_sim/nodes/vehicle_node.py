@@ -2,8 +2,9 @@
 
 A thin adapter over ``robcutt_sim.vehicle.SimulatedVehicle``. It publishes what the
 real pool's global visual tracking system gives (``pose``, and ``odometry`` with the
-velocities differentiated from the noisy positions), the ground truth on a separate
-topic, and consumes ``fin_command``. A real vehicle replaces this node alone.
+velocities differentiated from the noisy positions and the covariances of the tracker's
+configured noise), the ground truth on a separate topic (zero covariance: exact), and
+consumes ``fin_command``. A real vehicle replaces this node alone.
 
 Clock modes (parameter ``node.clock_mode``):
 
@@ -69,6 +70,7 @@ from robcutt_ros.message_source import node_path, PublisherGuard, resolve_node
 from robcutt_ros.node_main import arm_stop_deadline, run_node
 from robcutt_ros.ros_params import log_summary
 from robcutt_sim.defaults import vehicle_defaults
+from robcutt_sim.tracking import odometry_covariance
 from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
 from robcutt_sim.watchdog import select_command
 from rosgraph_msgs.msg import Clock
@@ -301,6 +303,9 @@ class VehicleNode(ManagedNode):
         odom.child_frame_id = topics.BODY_FRAME
         odom.pose.pose = pose.pose
         _fill_twist(odom.twist.twist, m.u, m.v, m.w, m.r)
+        # the tracker's configured noise (robcutt_sim.tracking.odometry_covariance)
+        odom.pose.covariance, odom.twist.covariance = odometry_covariance(
+            self._params.tracking, m)
         self.pub_odom.publish(odom)
         self.pub_pose.publish(pose)
 
