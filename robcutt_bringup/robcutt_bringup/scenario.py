@@ -36,7 +36,7 @@ from robcutt_guidance.mission import LandingRule
 # node name -> package (its defaults: share/<package>/config/<node>.yaml)
 NODE_CONFIG = {n.name: n.package for n in GRAPH}
 
-# Paper symbol -> parameter (NODE.PARAM), for the hints of --set and the README's table.
+# Paper symbol -> parameter (NODE.PARAM), for the hints of --set (doc/parameters.md's table).
 # A controller symbol holds for each channel: surge_controller, heading_controller and
 # depth_controller have the same keys (Table I: delta_u, delta_psi, delta_z, ...).
 PAPER_SYMBOLS = {

@@ -6,7 +6,7 @@
 The same pure modules as the node graph (bringup), stepped in one process:
 deterministic for a seed. Paper symbols are parameters: gamma is
 guidance.lookahead, gamma_g guidance.goal_tolerance, u_d guidance.surge_speed,
-R_h path_generator.radius, N path_generator.turns (see the README's table).
+R_h path_generator.radius, N path_generator.turns (the table of doc/parameters.md).
 """
 from __future__ import annotations
 
