@@ -52,7 +52,7 @@ class RawSubscription:
 
     @property
     def pointer(self) -> int:
-        """The ``rcl_subscription_t *`` (use it inside ``with subscription:``)."""
+        """Return the ``rcl_subscription_t *`` (use it inside ``with subscription:``)."""
         return self._handle.pointer
 
     def publisher_count(self) -> int:

@@ -174,7 +174,7 @@ class ParameterBinding:
                 f'(a {kind} parameter: {field_doc(self._fields[name])})')
 
     def _forget_refused(self, params) -> None:
-        """A refused override set again (``ros2 param set``): the next configure reads it."""
+        """Forget a refused override set again (``ros2 param set``): configure reads it."""
         for p in params:
             if p.name.startswith(self._prefix):
                 self.refused.pop(p.name[len(self._prefix):], None)

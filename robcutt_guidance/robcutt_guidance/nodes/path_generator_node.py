@@ -76,9 +76,9 @@ class PathGeneratorNode(ManagedNode):
     """The node's lifecycle transitions.
 
     Construction declares the parameters; configure validates them and makes the publishers and
-    the action server; activate publishes the helix from the parameters (unless it waits for the
-    first pose) and accepts goals; deactivate ends the running goal (reason SHUTDOWN) and publishes ``mission/active`` false, so
-    the fins go to the safe command.
+    the action server; activate publishes the helix from the parameters (unless it waits for
+    the first pose) and accepts goals; deactivate ends the running goal (reason SHUTDOWN) and
+    publishes ``mission/active`` false, so the fins go to the safe command.
     """
 
     def __init__(self, **kwargs):
