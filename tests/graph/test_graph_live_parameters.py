@@ -1,19 +1,18 @@
 """A live parameter change on the guidance node acts from the current position."""
 import math
 
-import pytest
 from geometry_msgs.msg import PoseStamped
+from graph_tools import call_service, start_node, stop, unique_namespace
+import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
-from std_msgs.msg import Header
-
-from graph_tools import call_service, start_node, stop, unique_namespace
 from robcutt_common import topics
 from robcutt_common.conversions import ns_to_stamp, stamp_to_ns
-from robcutt_guidance.helix import LEFT_HANDED, generate_helix
+from robcutt_guidance.helix import generate_helix, LEFT_HANDED
 from robcutt_guidance.helix_msg import helix_to_msg
 from robcutt_msgs.msg import GuidanceSetpoint, HelicalPath
 from robcutt_ros import qos
+from std_msgs.msg import Header
 
 pytestmark = pytest.mark.graph
 
@@ -27,10 +26,12 @@ def _set(probe, proc, node, name, value):
                         SetParameters.Request(parameters=[param])).results[0]
 
 
-def test_set_lookahead_on_the_running_guidance_keeps_the_progress(probe, tmp_path):
-    ns = unique_namespace('live_gamma')
-    proc = start_node('robcutt_guidance', 'guidance', ns, {'lookahead': 0.3}, tmp_path)
-    result = generate_helix(START, TARGET, AXIS, R, 2, LEFT_HANDED)
+def _pose_answerer(probe, ns, proc, result):
+    """Give the guidance node in ``ns`` the helix of ``result``; return ``pose_answered(s)``.
+
+    ``pose_answered(s)`` publishes the helix point at progress s, each call with the next stamp
+    (50 ms on), until its setpoint comes back, and returns that setpoint.
+    """
     helix = result.helix
     node = probe.node
     got = {}
@@ -60,6 +61,15 @@ def test_set_lookahead_on_the_running_guidance_keeps_the_progress(probe, tmp_pat
         assert probe.spin_until(answered, 20, [proc])
         return got[stamp[0]]
 
+    return pose_answered
+
+
+def test_set_lookahead_on_the_running_guidance_keeps_the_progress(probe, tmp_path):
+    ns = unique_namespace('live_gamma')
+    proc = start_node('robcutt_guidance', 'guidance', ns, {'lookahead': 0.3}, tmp_path)
+    result = generate_helix(START, TARGET, AXIS, R, 2, LEFT_HANDED)
+    helix = result.helix
+    pose_answered = _pose_answerer(probe, ns, proc, result)
     try:
         s = 0.0
         while s < 0.6 * helix.total_angle:           # drive 60 % along the helix

@@ -1,13 +1,12 @@
 """The HelicalPath message carries the path generator's helix exactly (same floats)."""
+from hypothesis import given, settings, strategies as st
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
-from std_msgs.msg import Header
-
-from robcutt_guidance.helix import LEFT_HANDED, RIGHT_HANDED, generate_helix, start_direction
+from robcutt_guidance.helix import generate_helix, LEFT_HANDED, RIGHT_HANDED, start_direction
 from robcutt_guidance.helix_msg import handedness_from_msg, helix_from_msg, helix_to_msg
 from robcutt_msgs.action import FollowHelix
 from robcutt_msgs.msg import HelicalPath
+from std_msgs.msg import Header
 
 coord = st.floats(0.2, 4.0, allow_nan=False)
 
@@ -34,9 +33,11 @@ def test_start_direction_is_a_unit_vector_and_rejects_the_axis():
 
 
 def test_one_handedness_convention_in_both_interfaces():
-    """HelicalPath and FollowHelix give a handedness the same values (CHANGELOG 0.2.0);
-    0 is no handedness in a path (a message left at its default), and the goal's 0 asks
-    for the path generator's parameter."""
+    """The two interfaces, HelicalPath and FollowHelix, give a handedness the same values.
+
+    0 is no handedness in a path (a message left at its default), and the goal's 0 asks for
+    the path generator's parameter.
+    """
     assert (HelicalPath.LEFT_HANDED, HelicalPath.RIGHT_HANDED) == \
         (FollowHelix.Goal.LEFT_HANDED, FollowHelix.Goal.RIGHT_HANDED) == (1, 2)
     assert FollowHelix.Goal.HANDEDNESS_PARAMETER == 0

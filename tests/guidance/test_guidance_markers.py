@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from robcutt_guidance import markers
 from robcutt_guidance.defaults import (guidance_defaults, marker_defaults,
                                        path_generator_defaults)

@@ -1,10 +1,9 @@
 """Eq. (1) dynamics: C(nu) of ERRATA.md, energy, steady speed, current (robcutt_sim.dynamics)."""
 import dataclasses
 
+from hypothesis import given, settings, strategies as st
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
-
 from robcutt_sim.defaults import vehicle_section
 from robcutt_sim.dynamics import (body_current, coriolis_matrix, damping_matrix, kinetic_energy,
                                   mass_matrix, rk4_step, state_derivative)
