@@ -1,26 +1,24 @@
-"""Parameter parity: a bare node (``ros2 run``, no parameter file) and the same node under
-``bringup`` declare the same parameters, with the same values except those the scenario
-sets.
+"""Parameter parity: a bare node and the same node under bringup.
 
-Every node of the graph and the markers is started twice, as ``ros2 run`` would start it
-(bare) and as ``bringup`` does (its ``<node>.params.yaml`` of the launch plan,
-``autostart:=false``), and its effective parameters are read over the parameter services
-(``list_parameters``, ``get_parameters``). The bare nodes are active (they configure
-themselves), the bringup ones still unconfigured: the two lists are equal because every
-parameter is declared at construction, none in configure. "Set by the scenario": the values of the
-scenario file's ``parameters.<node>`` block, and what the launcher adds to the node's file
-(its time settings, the vehicle's seed and clock mode, the landing rule, ``autostart``).
+A bare node (``ros2 run``, no parameter file) and the same node under ``bringup`` declare
+the same parameters, with the same values except those the scenario sets. Every node of the
+graph and the markers is started twice, as ``ros2 run`` would start it (bare) and as
+``bringup`` does (its ``<node>.params.yaml`` of the launch plan, ``autostart:=false``), and
+its effective parameters are read over the parameter services (``list_parameters``,
+``get_parameters``). The bare nodes are active (they configure themselves), the bringup
+ones still unconfigured: the two lists are equal because every parameter is declared at
+construction, none in configure. "Set by the scenario": the values of the scenario file's
+``parameters.<node>`` block, and what the launcher adds to the node's file (its time
+settings, the vehicle's seed and clock mode, the landing rule, ``autostart``).
 """
 import os
 import subprocess
 
-import pytest
+from graph_tools import call_service, stop, unique_namespace
 from lifecycle_msgs.srv import GetState
+import pytest
 from rcl_interfaces.srv import GetParameters, ListParameters
 from rclpy.parameter import parameter_value_to_python
-import yaml
-
-from graph_tools import call_service, stop, unique_namespace
 from robcutt_bringup.graph_nodes import NODES
 from robcutt_bringup.launch import launch_plan, launcher
 from robcutt_bringup.launch.processes import executable_path
@@ -28,6 +26,7 @@ from robcutt_bringup.scenario import load_scenario
 from robcutt_common.param_files import load_yaml, package_parameters
 from robcutt_common.spec import flatten
 from robcutt_control.defaults import RATE_LIMITS
+import yaml
 
 pytestmark = pytest.mark.graph
 
@@ -61,8 +60,8 @@ def _start_bare(name: str, ns: str, log_dir) -> subprocess.Popen:
 
 
 @pytest.mark.parametrize('scenario_name', ['paper_n2'])
-def test_a_bare_node_has_its_bringup_parameters_but_for_the_scenario_s(probe, tmp_path,
-                                                                        scenario_name):
+def test_a_bare_node_has_its_bringup_parameters_but_for_the_scenario_s(
+        probe, tmp_path, scenario_name):
     scenario = load_scenario(scenario_name)
     bare_ns, plan_ns = unique_namespace('bare'), unique_namespace('plan')
     args = launcher.build_parser().parse_args(['--scenario', scenario_name, '--markers',

@@ -130,14 +130,15 @@ def test_the_ranges_are_enforced_and_the_edge_of_an_open_bound_by_the_dataclass(
 
 @pytest.mark.parametrize('override, reason', [
     (-0.3, r'LosParams.lookahead = -0.3 m: must be > 0.0 m'),
-    ('far', r"LosParams.lookahead = 'far': must be a number"),
-    (1, r"LosParams.lookahead = 1: refused by its descriptor \(a float parameter"),
+    ('far', r'LosParams.lookahead = .far.: must be a number'),
+    (1, r'LosParams.lookahead = 1: refused by its descriptor \(a float parameter'),
 ], ids=['out-of-range', 'string', 'integer'])
-def test_an_override_the_descriptor_refuses_fails_start_in_the_dataclass_words(context,
-                                                                             override,
-                                                                             reason):
-    """Declared at construction with the file's value; start (configure) fails with the
-    reason until the parameter is set again."""
+def test_an_override_the_descriptor_refuses_fails_start_in_the_dataclass_words(
+        context, override, reason):
+    """Declare a refused override with the file's value; fail start until it is set again.
+
+    start is what configure calls: the transition fails with the reason.
+    """
     node = rclpy.create_node('g', context=context, parameter_overrides=[
         Parameter('lookahead', value=override)])
     binding = ParameterBinding(node, LosParams, defaults=los_defaults())
@@ -161,5 +162,6 @@ def test_every_parameter_is_declared_at_construction_and_configure_adds_none(con
             'node.time_source', 'autostart'} <= set(before)
     assert len(before) == 4 + 22 + 1           # rclpy's and the lifecycle's, guidance.yaml, node.*
     node.trigger_configure()
-    assert node.lifecycle_state == 'inactive' and sorted(node.get_parameters_by_prefix('')) == before
+    after = sorted(node.get_parameters_by_prefix(''))
+    assert node.lifecycle_state == 'inactive' and after == before
     node.destroy_node()
