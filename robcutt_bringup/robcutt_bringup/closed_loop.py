@@ -39,6 +39,7 @@ from robcutt_common.conversions import (ns_to_seconds, seconds_to_ns,
                                         yaw_through_quaternion)
 from robcutt_common.fin import FinSetpoint
 from robcutt_common.spec import from_mapping
+from robcutt_common.topics import input_publishers
 from robcutt_control.allocation.allocator import AllocationParams
 from robcutt_control.allocation.step import AllocationStep
 from robcutt_control.channel import ControllerStep
@@ -137,6 +138,7 @@ def check_parameters(scenario: Scenario) -> None:
     for node in GRAPH:
         try:
             built[node.name] = from_mapping(node.parameter_class(), p(node.name))
+            check_node_settings(node, scenario.node_settings(node.name))
         except ValueError as exc:
             raise ValueError(f'{node.name}: {exc}') from None
     # Cross-parameter checks, shared with the nodes (the parameter classes hold them).
@@ -152,6 +154,25 @@ def check_parameters(scenario: Scenario) -> None:
         path.generate(vehicle.initial_pose[:3] if path.use_first_pose else None)
     except ValueError as exc:
         raise ValueError(f'path_generator: {exc}') from None
+
+
+# node.* keys every managed node has beside its settings class (robcutt_ros.lifecycle)
+_MANAGED_SETTINGS = ('time_source', 'input_publishers')
+
+
+def check_node_settings(node, settings: dict) -> None:
+    """Build a node's ``node.*`` settings as the node would; ValueError naming a bad one.
+
+    The in-process run does not use them, but ``bringup`` hands them to the node: a bad
+    ``--set guidance.node.stale_timeout=-1`` must fail here, not after the start.
+    """
+    own = {k: v for k, v in settings.items() if k not in _MANAGED_SETTINGS}
+    try:
+        from_mapping(node.settings_class(), own)
+    except ValueError as exc:
+        raise ValueError(f'node settings: {exc}') from None
+    if 'input_publishers' in settings:
+        input_publishers(settings['input_publishers'])
 
 
 def make_vehicle(scenario: Scenario, seed: int) -> SimulatedVehicle:

@@ -34,6 +34,7 @@ class GraphNode:
     periodic: bool = False   # has a ``period`` (the scenario's control period)
     timeout: str = 'node.stale_timeout'   # its stale-input timeout (5 periods)
     lockstep_time: str = STAMPS   # its time in lockstep: STAMPS, SIM_TIME or CLOCK_SOURCE
+    settings: str = 'robcutt_control.nodes.settings:StaleInputSettings'   # its node.* set
 
     @property
     def executable(self) -> str:
@@ -47,21 +48,29 @@ class GraphNode:
         module, name = self.parameters.split(':')
         return getattr(importlib.import_module(module), name)
 
+    def settings_class(self) -> type:
+        """Return the dataclass of its adapter settings (``node.*``; a ROS-free module)."""
+        module, name = self.settings.split(':')
+        return getattr(importlib.import_module(module), name)
+
 
 _CONTROLLER = 'robcutt_control.pid.selection:ControllerParams'
+_POSE_INPUT = 'robcutt_guidance.nodes.settings:PoseInputSettings'
 
 # In start order; the vehicle, the beat, comes last.
 GRAPH = (
     GraphNode('path_generator', 'robcutt_guidance', 'robcutt_guidance.helix:PathGeneratorParams',
-              lockstep_time=SIM_TIME),
-    GraphNode('guidance', 'robcutt_guidance', 'robcutt_guidance.integral_los:GuidanceParams'),
+              lockstep_time=SIM_TIME, settings=_POSE_INPUT),
+    GraphNode('guidance', 'robcutt_guidance', 'robcutt_guidance.integral_los:GuidanceParams',
+              settings=_POSE_INPUT),
     GraphNode('surge_controller', 'robcutt_control', _CONTROLLER, periodic=True),
     GraphNode('heading_controller', 'robcutt_control', _CONTROLLER, periodic=True),
     GraphNode('depth_controller', 'robcutt_control', _CONTROLLER, periodic=True),
     GraphNode('fin_allocation', 'robcutt_control',
               'robcutt_control.allocation.allocator:AllocationParams', periodic=True),
     GraphNode('vehicle', 'robcutt_sim', 'robcutt_sim.vehicle:VehicleParams', periodic=True,
-              timeout='command_timeout', lockstep_time=CLOCK_SOURCE),
+              timeout='command_timeout', lockstep_time=CLOCK_SOURCE,
+              settings='robcutt_sim.nodes.settings:VehicleNodeSettings'),
 )
 
 # (name, package, executable) in start order: the launcher's view of GRAPH

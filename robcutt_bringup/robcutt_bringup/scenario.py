@@ -27,6 +27,7 @@ from typing import Any, Mapping
 from ament_index_python.packages import get_package_share_directory
 from robcutt_bringup.graph_nodes import GRAPH
 from robcutt_common.control_rate import CONTROL_PERIOD, stale_timeout
+from robcutt_common.help_text import short
 from robcutt_common.param_files import load_yaml, package_parameters, parse_yaml
 from robcutt_common.spec import algorithm_parameters, from_mapping, NODE_KEY, param
 from robcutt_control.defaults import INPUT_SCALES, input_scales
@@ -76,7 +77,7 @@ def _mapping(value: Any, where: str) -> dict:
     if value is None:
         return {}
     if not isinstance(value, Mapping):
-        raise ValueError(f'{where} must be a mapping (KEY: VALUE lines), got {value!r}')
+        raise ValueError(f'{where} must be a mapping (KEY: VALUE lines), got {short(value)}')
     return dict(value)
 
 
@@ -124,7 +125,7 @@ def check_seed(value: Any, where: str) -> int:
         if isinstance(value, float) and value.is_integer():
             value = int(value)
         else:
-            raise ValueError(f'{where} = {value!r}: must be an integer in [0, {SEED_MAX}]')
+            raise ValueError(f'{where} = {short(value)}: must be an integer in [0, {SEED_MAX}]')
     if not 0 <= value <= SEED_MAX:
         raise ValueError(f'{where} = {value}: must be an integer in [0, {SEED_MAX}]')
     return value
@@ -138,10 +139,10 @@ def check_time_limit(value: Any, where: str) -> float:
                 return check_time_limit(float(value), where)
             except ValueError:
                 pass
-        raise ValueError(f'{where} = {value!r}: must be a number of seconds')
+        raise ValueError(f'{where} = {short(value)}: must be a number of seconds')
     value = float(value)
     if not (math.isfinite(value) and 0.0 < value <= TIME_LIMIT_MAX):
-        raise ValueError(f'{where} = {value!r} s: must be finite, > 0 and '
+        raise ValueError(f'{where} = {short(value)} s: must be finite, > 0 and '
                          f'<= {TIME_LIMIT_MAX:g} s')
     return value
 
@@ -150,7 +151,7 @@ def check_period(value: Any, where: str) -> float:
     """Return a control period: a finite number of seconds in (0, 1]."""
     if isinstance(value, bool) or not isinstance(value, (int, float)) or \
             not (math.isfinite(value) and 0.0 < value <= 1.0):
-        raise ValueError(f'{where} = {value!r}: must be a number of seconds in (0, 1]')
+        raise ValueError(f'{where} = {short(value)}: must be a number of seconds in (0, 1]')
     return float(value)
 
 
@@ -211,7 +212,7 @@ def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any], where: str 
             if not isinstance(value, Mapping):
                 raise ValueError(f'{where}{key} is a group of parameters '
                                  f'({", ".join(sorted(out[key]))}): give a mapping, '
-                                 f'not {value!r}')
+                                 f'not {short(value)}')
             out[key] = deep_merge(out[key], value, f'{where}{key}.')
         else:
             out[key] = _like(out[key], copy.deepcopy(value))
@@ -234,8 +235,8 @@ def _like(default: Any, value: Any) -> Any:
         except ValueError:
             return value      # from_mapping names the parameter that is not a number
     if isinstance(default, list) and isinstance(value, list) and \
-            any(isinstance(d, float) for d in default) and all(number(v) for v in value):
-        return [float(v) for v in value]
+            any(isinstance(d, float) for d in default):
+        return [_like(0.0, v) for v in value]     # a string that is no number stays one
     return value
 
 
@@ -286,6 +287,9 @@ def _read_scenario_file(path: str) -> tuple:
     Its keys are checked; ValueError naming the file and the key.
     """
     doc = _mapping(load_yaml(path, 'scenario'), f'scenario file {path}')
+    if not doc:
+        raise ValueError(f'scenario file {path} is empty: give a scenario block, a '
+                         'parameters block or both (an empty file would run on the defaults)')
     unknown = sorted(set(doc) - {'scenario', 'parameters'})
     head_keys = {'name', 'description', 'seed', 'time_limit', 'period', 'metrics', 'tuning'}
     if unknown:
@@ -323,6 +327,15 @@ def _merged_parameters(path: str, head: dict, node_overrides: dict, tuning: str 
                 parameters[node] = deep_merge(parameters[node], values, f'{node}.')
             except ValueError as exc:
                 raise ValueError(f'{source}: {exc}') from None
+    apply_overrides(parameters, overrides)
+    return parameters, period
+
+
+def apply_overrides(parameters: dict, overrides) -> None:
+    """Merge ``NODE.PARAM=VALUE`` texts into ``parameters`` (node -> mapping), in place.
+
+    Then the derived input scales again (the limits may have been overridden).
+    """
     for text in overrides:
         node, nested = parse_override(text)
         try:
@@ -330,8 +343,14 @@ def _merged_parameters(path: str, head: dict, node_overrides: dict, tuning: str 
             parameters[node] = deep_merge(parameters[node], nested, f'{node}.')
         except ValueError as exc:
             raise ValueError(f'--set {text}: {exc}') from None
-    derive(parameters, period, scales_only=True)     # the limits may have been overridden
-    return parameters, period
+    derive(parameters, None, scales_only=True)
+
+
+def with_overrides(scenario: Scenario, overrides) -> Scenario:
+    """Return ``scenario`` with ``NODE.PARAM=VALUE`` overrides on top (as ``--set``)."""
+    parameters = {node: copy.deepcopy(values) for node, values in scenario.parameters.items()}
+    apply_overrides(parameters, overrides)
+    return dataclasses.replace(scenario, parameters=parameters)
 
 
 def load_scenario(name_or_path: str, overrides: list | tuple = (), seed: int | None = None,
@@ -345,7 +364,7 @@ def load_scenario(name_or_path: str, overrides: list | tuple = (), seed: int | N
     head, node_overrides = _read_scenario_file(path)
     tuning = tuning or head.get('tuning')
     if tuning is not None and not isinstance(tuning, str):
-        raise ValueError(f'{path}: scenario.tuning = {tuning!r}: must be a file name')
+        raise ValueError(f'{path}: scenario.tuning = {short(tuning)}: must be a file name')
     parameters, period = _merged_parameters(path, head, node_overrides, tuning, overrides)
     metrics = _mapping(head.get('metrics'), f'{path}: scenario.metrics')
     try:
@@ -354,7 +373,7 @@ def load_scenario(name_or_path: str, overrides: list | tuple = (), seed: int | N
         raise ValueError(f'{path}: scenario.metrics: {exc}') from None
     for key in ('name', 'description'):
         if key in head and not isinstance(head[key], str):
-            raise ValueError(f'{path}: scenario.{key} = {head[key]!r}: must be a string')
+            raise ValueError(f'{path}: scenario.{key} = {short(head[key])}: must be a string')
     head_seed = check_seed(head.get('seed', 0), f'{path}: scenario.seed')
     head_limit = check_time_limit(head.get('time_limit', 600.0), f'{path}: scenario.time_limit')
     seed = head_seed if seed is None else check_seed(seed, 'seed')

@@ -21,6 +21,12 @@ RIGHT_HANDED = 'right'
 HANDEDNESS = (LEFT_HANDED, RIGHT_HANDED)
 
 AXIS_TOLERANCE = 1e-6   # a projection closer than this to the axis has no direction [m]
+# Upper bounds of the helix (doc/failure-behaviour.md, "Limits"): far beyond a pool, small
+# enough that the arithmetic stays finite and a path stays a few MB.
+RADIUS_MAX = 100.0      # [m] R_h
+TURNS_MAX = 100         # [-] N
+SAMPLES_MAX = 100_000   # [-] displayed points of one path (wider chords beyond it)
+SPACING_MIN = 1e-3      # [m] the finest display spacing
 
 
 def _finite_vector(name: str, value, length: int) -> tuple:
@@ -38,8 +44,9 @@ def _finite_vector(name: str, value, length: int) -> tuple:
 def _check_turns(name: str, turns) -> int:
     if isinstance(turns, bool) or not isinstance(turns, (int, np.integer)):
         raise ValueError(f'{name} = {turns!r}: the number of turns N must be an integer')
-    if turns < 0:
-        raise ValueError(f'{name} = {turns}: the number of turns N must be >= 0')
+    if not 0 <= turns <= TURNS_MAX:
+        raise ValueError(f'{name} = {turns}: the number of turns N must be in '
+                         f'[0, {TURNS_MAX}]')
     return int(turns)
 
 
@@ -156,7 +163,8 @@ class Helix:
         if max_spacing is not None:
             if not (math.isfinite(max_spacing) and max_spacing > 0.0):
                 raise ValueError(f'max_spacing = {max_spacing}: must be > 0 m')
-            n = int(math.ceil(float(self.arc_length(self.total_angle)) / max_spacing)) + 1
+            n = min(int(math.ceil(float(self.arc_length(self.total_angle)) / max_spacing))
+                    + 1, SAMPLES_MAX)
         if isinstance(n, bool) or int(n) != n or n < 2:
             raise ValueError(f'n = {n!r}: must be an integer >= 2')
         return self.point(np.linspace(0.0, self.total_angle, int(n)))
@@ -288,8 +296,9 @@ class PathGeneratorParams:
     """Parameters of the path generator (config/path_generator.yaml); defaults: experiment 1."""
 
     axis: tuple = param((2.3, 2.0), 'helix axis O^H (x0, y0)', 'm')
-    radius: float = param(1.1, 'helix radius R_h', 'm', min=0.0, min_exclusive=True)
-    turns: int = param(1, 'minimum number of turns N', min=0)
+    radius: float = param(1.1, 'helix radius R_h', 'm', min=0.0, min_exclusive=True,
+                          max=RADIUS_MAX)
+    turns: int = param(1, 'minimum number of turns N', min=0, max=TURNS_MAX)
     handedness: str = param(LEFT_HANDED, 'helix handedness', choices=HANDEDNESS)
     target: tuple = param((2.3, 0.9, 0.6), 'target position P_g (x, y, z)', 'm')
     start: tuple = param((0.498, 0.592, 0.348),
@@ -297,8 +306,8 @@ class PathGeneratorParams:
     use_first_pose: bool = param(True, "start from the vehicle's first pose instead of start")
     on_circle_tolerance: float = param(1e-3, 'radial distance under which the target counts '
                                        'as on the projection circle', 'm', min=0.0)
-    sample_spacing: float = param(0.05, 'maximum spacing of the displayed path points', 'm',
-                                  min=0.0, min_exclusive=True)
+    sample_spacing: float = param(0.05, 'maximum spacing of the displayed path points (at '
+                                  f'most {SAMPLES_MAX} points)', 'm', min=SPACING_MIN)
 
     def __post_init__(self):
         validate(self)

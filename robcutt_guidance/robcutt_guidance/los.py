@@ -27,6 +27,11 @@ from robcutt_guidance.helix import AXIS_TOLERANCE, Helix
 from robcutt_guidance.path_error import HelixProgress, path_following_error
 
 
+# Upper bounds (doc/failure-behaviour.md, "Limits"): RobCutt-II cruises at ~0.08 m/s.
+SPEED_MAX = 2.0            # [m/s] u_d, of the parameter and of a FollowHelix goal
+GOAL_TOLERANCE_MAX = 10.0  # [m] gamma_g (the pool is 5 x 4 m)
+
+
 @dataclasses.dataclass(frozen=True)
 class LosParams:
     """LOS guidance parameters (config/guidance.yaml); defaults: experiment 1 (Sec. VI)."""
@@ -34,8 +39,9 @@ class LosParams:
     lookahead: float = param(0.3, 'radius gamma of the virtual circle', 'm',
                              min=0.0, min_exclusive=True)
     goal_tolerance: float = param(0.1, 'distance gamma_g under which the target is reached',
-                                  'm', min=0.0, min_exclusive=True)
-    surge_speed: float = param(0.08, 'desired surge speed u_d', 'm/s', min=0.0)
+                                  'm', min=0.0, min_exclusive=True, max=GOAL_TOLERANCE_MAX)
+    surge_speed: float = param(0.08, 'desired surge speed u_d', 'm/s', min=0.0,
+                               max=SPEED_MAX)
     reach_samples: int = param(5, 'consecutive poses closer than gamma_g before the target '
                                'counts as reached (one noisy pose must not end the run)',
                                min=1)

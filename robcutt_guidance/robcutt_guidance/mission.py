@@ -32,10 +32,11 @@ class LandingRule:
     """When the vehicle counts as landed on the helix (Sec. VI)."""
 
     landing_threshold: float = param(0.05, 'path error under which the vehicle counts as '
-                                     'landed on the helix', 'm', min=0.0, min_exclusive=True)
+                                     'landed on the helix', 'm', min=0.0, min_exclusive=True,
+                                     max=10.0)
     landing_dwell: float = param(5.0, 'time the error must stay under the threshold to '
                                  'count as landed (the whole window inside the run)', 's',
-                                 min=0.0)
+                                 min=0.0, max=86400.0)
 
     def __post_init__(self):
         validate(self)
@@ -116,8 +117,11 @@ def goal_parameters(params: PathGeneratorParams, target: Sequence[float],
 
 def check_surge_speed(surge_speed: float) -> float:
     """Return a goal's u_d [m/s]: 0 (the guidance's parameter) or a finite positive speed."""
-    if surge_speed != 0.0 and not (math.isfinite(surge_speed) and surge_speed > 0.0):
-        raise ValueError(f'surge_speed {surge_speed}: must be > 0 [m/s] (0 = the parameter)')
+    from robcutt_guidance.los import SPEED_MAX
+    if surge_speed != 0.0 and not (math.isfinite(surge_speed) and
+                                   0.0 < surge_speed <= SPEED_MAX):
+        raise ValueError(f'surge_speed {surge_speed}: must be in (0, {SPEED_MAX}] [m/s] '
+                         '(0 = the parameter)')
     return float(surge_speed)
 
 

@@ -13,6 +13,9 @@ from __future__ import annotations
 
 CONTROL_PERIOD = 0.05   # [s] h: the 20 Hz beat of the tracking system (Sec. VI)
 STALE_PERIODS = 5       # [-] an input older than this many periods is stale
+# [s] the longest stale-input timeout a node accepts (a minute without input is no
+# control loop any more)
+TIMEOUT_MAX = 60.0
 
 
 def stale_timeout(period: float = CONTROL_PERIOD) -> float:

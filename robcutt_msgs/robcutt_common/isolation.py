@@ -29,6 +29,60 @@ DOMAIN_MAX = 100
 
 _held: list = []  # open lock files; closing one releases its domain
 
+# The RTPS well-known ports (DDS-RTPS 2.2, sec. 9.6.1.1, Fast DDS's defaults):
+#   port = PB + DG * domain + offset (+ PG * participant for the unicast ports)
+# with PB = 7400, DG = 250, PG = 2 and offsets d0 = 0, d1 = 10, d2 = 1, d3 = 11. The
+# highest port of a domain is its user unicast port of the last participant,
+# PB + DG*domain + d3 + PG*(participants - 1); it must fit in 16 bits (65535).
+RTPS_PB, RTPS_DG, RTPS_PG, RTPS_D3 = 7400, 250, 2, 11
+PORT_MAX = 65535
+# Participants one run needs on its domain: 7 nodes, recorder, launcher monitor, and room
+# for restarts, ros2 CLI tools and test probes.
+PARTICIPANTS = 32
+
+
+def max_domain_id(participants: int = PARTICIPANTS) -> int:
+    """Return the largest domain ID whose ports fit for ``participants`` participants.
+
+    232 for up to 63 participants (PB + 250*232 + 11 + 2*62 = 65535).
+    """
+    return (PORT_MAX - RTPS_PB - RTPS_D3 - RTPS_PG * (participants - 1)) // RTPS_DG
+
+
+def check_domain_id(text, where: str = 'ROS_DOMAIN_ID') -> int:
+    """Return a domain ID, an integer in [0, :func:`max_domain_id`]; ValueError naming ``where``.
+
+    The same range for ``bringup --domain-id`` and a node's inherited ``ROS_DOMAIN_ID``
+    (above it Fast DDS cannot compute its ports and the node dies without a word).
+    """
+    hi = max_domain_id()
+    try:
+        value = int(str(text).strip())
+    except ValueError:
+        raise ValueError(f'{where} = {str(text)[:40]!r}: must be an integer in [0, {hi}]') \
+            from None
+    if not 0 <= value <= hi:
+        raise ValueError(f'{where} = {value}: must be in [0, {hi}] (RTPS ports 7400 + '
+                         f'250*ID + 11 + 2*participant must stay <= {PORT_MAX} for '
+                         f'{PARTICIPANTS} participants)')
+    return value
+
+
+def ephemeral_overlap(domain: int, participants: int = PARTICIPANTS) -> tuple | None:
+    """Return the kernel's ephemeral port range if the domain's ports fall inside it, else None.
+
+    A DDS port inside ``/proc/sys/net/ipv4/ip_local_port_range`` can be taken by any
+    outgoing connection; ROS 2 advises IDs 0-101 and 215-232 on Linux for that reason.
+    """
+    try:
+        with open('/proc/sys/net/ipv4/ip_local_port_range') as f:
+            lo, hi = (int(v) for v in f.read().split())
+    except (OSError, ValueError):
+        return None
+    first = RTPS_PB + RTPS_DG * domain
+    last = first + RTPS_D3 + RTPS_PG * (participants - 1)
+    return (lo, hi) if first <= hi and last >= lo else None
+
 
 def claim_domain_id(lo: int = DOMAIN_MIN, hi: int = DOMAIN_MAX) -> int:
     """Claim a free domain ID in ``[lo, hi]`` for the life of this process."""

@@ -1,10 +1,13 @@
 """The one reader of robcutt's YAML: parameter files, scenarios, tuning files, values.
 
 Every YAML document robcutt reads (a package's ``config/<node>.yaml``, a scenario, a
-tuning file, a ``--set`` value, a node's ``--params-file``) goes through this module, so
-one set of rules and one error form (``ValueError`` naming the file, line and problem)
-serves them all. A package's parameter file is read once per process
-(:func:`package_parameters` hands out copies).
+tuning file, a ``--set`` value, a node's ``--params-file``, a bag's ``metadata.yaml``)
+goes through this module, so one set of rules and one error form (``ValueError`` naming
+the file, line and problem) serves them all. The rules: at most ``MAX_BYTES``, nested at
+most ``MAX_DEPTH`` deep, at most ``MAX_VALUES`` values once anchors and aliases are
+expanded (a 329-byte file of anchors expands to gigabytes), no key twice in a mapping
+(YAML 1.2 forbids it; PyYAML keeps the last silently). A package's parameter file is
+read once per process (:func:`package_parameters` hands out copies).
 """
 from __future__ import annotations
 
@@ -13,7 +16,12 @@ import functools
 import os
 from typing import Any
 
+from robcutt_common.help_text import short
 from robcutt_common.spec import ros_parameters
+
+MAX_BYTES = 1 << 20      # [bytes] a YAML document (a scenario is ~2 kB, a bag's metadata ~5)
+MAX_DEPTH = 32           # [levels] of nested mappings and lists (parameter files use 4)
+MAX_VALUES = 100_000     # [-] nodes of a document with every alias expanded
 
 
 def yaml_reason(exc: Exception) -> str:
@@ -24,22 +32,117 @@ def yaml_reason(exc: Exception) -> str:
     return f'{problem}{where}'
 
 
-def parse_yaml(text: str, what: str) -> Any:
-    """Return the YAML value of ``text``; else ValueError ``'<what> not valid YAML: ...'``."""
+@functools.lru_cache(maxsize=None)
+def _loader_class():
+    """Return a ``yaml.SafeLoader`` class that bounds the depth and refuses duplicate keys."""
     import yaml
+    from yaml.constructor import ConstructorError
+    from yaml.nodes import MappingNode
+
+    class Loader(yaml.SafeLoader):
+        depth = 0
+
+        def compose_node(self, parent, index):
+            self.depth += 1
+            try:
+                if self.depth > MAX_DEPTH:
+                    raise yaml.composer.ComposerError(
+                        None, None, f'nested deeper than {MAX_DEPTH} levels',
+                        self.peek_event().start_mark)
+                return super().compose_node(parent, index)
+            finally:
+                self.depth -= 1
+
+        def construct_mapping(self, node, deep=False):
+            if isinstance(node, MappingNode):
+                seen = set()
+                for key_node, _ in node.value:
+                    if key_node.tag == 'tag:yaml.org,2002:merge' or \
+                            not isinstance(key_node.value, str):
+                        continue
+                    key = (key_node.tag, key_node.value)
+                    if key in seen:
+                        raise ConstructorError(None, None, f'duplicate key '
+                                               f'{short(key_node.value)}',
+                                               key_node.start_mark)
+                    seen.add(key)
+            return super().construct_mapping(node, deep)
+    return Loader
+
+
+def _expanded_size(root) -> int:
+    """Nodes of the document with every alias expanded (a shared node counted each time).
+
+    Raises ValueError for an alias that contains itself, or one that nests the expanded
+    document deeper than ``MAX_DEPTH``.
+    """
+    from yaml.nodes import MappingNode, SequenceNode
+    memo: dict = {}          # id(node) -> (size, height), None while being walked
+
+    def walk(node, depth: int) -> tuple:
+        if depth > MAX_DEPTH:
+            raise ValueError(f'nested deeper than {MAX_DEPTH} levels through its aliases')
+        key = id(node)
+        if key in memo:
+            if memo[key] is None:
+                raise ValueError('an anchor contains an alias of itself')
+            if depth + memo[key][1] > MAX_DEPTH:
+                raise ValueError(f'nested deeper than {MAX_DEPTH} levels through its '
+                                 'aliases')
+            return memo[key]
+        memo[key] = None
+        children = []
+        if isinstance(node, SequenceNode):
+            children = node.value
+        elif isinstance(node, MappingNode):
+            children = [n for pair in node.value for n in pair]
+        size, height = 1, 0
+        for child in children:
+            child_size, child_height = walk(child, depth + 1)
+            size, height = min(size + child_size, MAX_VALUES + 1), max(height, child_height + 1)
+        memo[key] = (size, height)
+        return memo[key]
+    return walk(root, 1)[0]
+
+
+def parse_yaml(text: str, what: str) -> Any:
+    """Return the YAML value of ``text``; else ValueError ``'<what> not valid YAML: ...'``.
+
+    Also refused, naming ``what``: more than ``MAX_BYTES``, ``MAX_DEPTH`` or (aliases
+    expanded) ``MAX_VALUES``, and a key given twice in one mapping.
+    """
+    import yaml
+    if len(text) > MAX_BYTES:
+        raise ValueError(f'{what} larger than {MAX_BYTES} bytes: not read')
+    loader = None
     try:
-        return yaml.safe_load(text)
+        loader = _loader_class()(text)        # its reader refuses control characters
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        if _expanded_size(node) > MAX_VALUES:
+            raise ValueError(f'{what} more than {MAX_VALUES} values once its anchors and '
+                             'aliases are expanded: not read')
+        return loader.construct_document(node)
     except yaml.YAMLError as exc:
         raise ValueError(f'{what} not valid YAML: {yaml_reason(exc)}') from None
+    except ValueError as exc:
+        if str(exc).startswith(what):
+            raise
+        raise ValueError(f'{what} not valid YAML: {exc}') from None
+    finally:
+        if loader is not None:
+            loader.dispose()
 
 
 def load_yaml(path: str | os.PathLike, what: str) -> Any:
     """Return the YAML document of a file; ValueError naming ``what``, the file and line."""
     try:
         with open(path, encoding='utf-8') as f:
-            text = f.read()
+            text = f.read(MAX_BYTES + 1)
     except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f'{what} {path}: cannot read: {exc}') from None
+        reason = getattr(exc, 'strerror', None) or exc
+        raise ValueError(f'{what} {path}: cannot read: {reason}') from None
     return parse_yaml(text, f'{what} {path}:')
 
 

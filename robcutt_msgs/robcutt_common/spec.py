@@ -19,6 +19,8 @@ import dataclasses
 import math
 from typing import Any, Mapping, Sequence
 
+from robcutt_common.help_text import short
+
 
 def param(default: Any, description: str, unit: str = '', *,
           min: float | None = None,  # noqa: A002 (the range's keyword names)
@@ -85,18 +87,20 @@ def field_doc(f: dataclasses.Field) -> str:
 
 
 def _check_scalar(owner: str, name: str, value: Any, meta: Mapping[str, Any]) -> None:
+    if isinstance(value, str) and (meta.get('min') is not None or meta.get('max') is not None):
+        raise ValueError(f'{owner}.{name} = {short(value)}: must be a number')
     if isinstance(value, bool) or isinstance(value, str):
         choices = meta.get('choices')
         if choices and value not in choices:
-            raise ValueError(f'{owner}.{name} = {value!r}: must be one of {list(choices)}')
+            raise ValueError(f'{owner}.{name} = {short(value)}: must be one of {list(choices)}')
         return
     if not isinstance(value, (int, float)):
-        raise ValueError(f'{owner}.{name} = {value!r}: must be a number')
+        raise ValueError(f'{owner}.{name} = {short(value)}: must be a number')
     if value is REQUIRED:
         raise ValueError(f'{owner}.{name}: must be given (no default: it comes from the '
                          "node's parameter file)")
     if not math.isfinite(value):
-        raise ValueError(f'{owner}.{name} = {value!r}: must be finite')
+        raise ValueError(f'{owner}.{name} = {short(value)}: must be finite')
     unit = f' {meta["unit"]}' if meta.get('unit') else ''
     lo, hi = meta.get('min'), meta.get('max')
     if lo is not None:
@@ -134,29 +138,37 @@ def require_ordered(obj: Any, low: str, high: str) -> None:
         raise ValueError(f'{type(obj).__name__}: {low} = {lo} must not exceed {high} = {hi}')
 
 
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 def _coerce(f: dataclasses.Field, value: Any, owner: str) -> Any:
     default = f.default if f.default is not dataclasses.MISSING else None
     if default is None and f.default_factory is not dataclasses.MISSING:
         default = f.default_factory()
     if isinstance(default, bool):
         if not isinstance(value, bool):
-            raise ValueError(f'{owner}.{f.name} = {value!r}: must be true or false')
+            raise ValueError(f'{owner}.{f.name} = {short(value)}: must be true or false')
         return value
     if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
     if isinstance(default, float) and not isinstance(value, float):
-        raise ValueError(f'{owner}.{f.name} = {value!r}: must be a number')
+        raise ValueError(f'{owner}.{f.name} = {short(value)}: must be a number')
     if isinstance(default, int) and not isinstance(default, bool):
         if isinstance(value, float) and value.is_integer():
             return int(value)
         if not isinstance(value, int) or isinstance(value, bool):
-            raise ValueError(f'{owner}.{f.name} = {value!r}: must be an integer')
+            raise ValueError(f'{owner}.{f.name} = {short(value)}: must be an integer')
     if isinstance(default, tuple):
         if not isinstance(value, (list, tuple)):
-            raise ValueError(f'{owner}.{f.name} = {value!r}: must be a list')
+            raise ValueError(f'{owner}.{f.name} = {short(value)}: must be a list')
         if len(default) and len(value) != len(default):
             raise ValueError(
-                f'{owner}.{f.name} = {value!r}: must have {len(default)} elements')
+                f'{owner}.{f.name} = {short(value)}: must have {len(default)} elements')
+        numeric = bool(default) and all(_is_number(d) for d in default)
+        for i, v in enumerate(value):
+            if numeric and not _is_number(v):
+                raise ValueError(f'{owner}.{f.name}[{i}] = {short(v)}: must be a number')
         return tuple(float(v) if isinstance(v, int) and not isinstance(v, bool) else v
                      for v in value)
     return value

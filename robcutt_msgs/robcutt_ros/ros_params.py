@@ -18,7 +18,7 @@ from typing import Any, Callable
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.exceptions import InvalidParameterValueException
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
 from robcutt_common.spec import (field_doc, flatten, from_mapping, nested_type, to_mapping,
                                  unflatten)
@@ -123,10 +123,10 @@ class ParameterBinding:
                 try:
                     param = node.declare_parameter(prefix + name, default,
                                                    _descriptor(f, default))
-                except InvalidParameterValueException as exc:
-                    # an override outside the descriptor's range: say why in the
-                    # dataclass' words (field, value, unit, bound), not rclpy's
-                    raise ValueError(self._reason(node, name, defaults) or str(exc)) from None
+                except (InvalidParameterValueException, InvalidParameterTypeException) as exc:
+                    # an override outside the descriptor's range or of the wrong type:
+                    # name the parameter and say why in the dataclass' words
+                    raise ValueError(self._declare_error(node, name, defaults, exc)) from None
             declared[name] = _from_ros(param.value)
         # Invalid start-up values: raise with the dataclass' reason.
         self.value = from_mapping(cls, unflatten(declared))
@@ -141,6 +141,23 @@ class ParameterBinding:
         """Stop following the node's parameters (they stay declared)."""
         self._node.remove_on_set_parameters_callback(self._on_set)
         self._node.remove_post_set_parameters_callback(self._post_set)
+
+    def _declare_error(self, node, name: str, defaults: dict, exc: Exception) -> str:
+        """One line naming parameter ``name``: its value and what is wrong with it."""
+        full = self._prefix + name
+        override = getattr(node, '_parameter_overrides', {}).get(full)
+        value = None if override is None else _from_ros(override.value)
+        given = '' if override is None else f' = {_short(value)}'
+        reason = self._reason(node, name, defaults)
+        if isinstance(exc, InvalidParameterTypeException):
+            expected = type(defaults[name]).__name__
+            kind = {'float': 'a double', 'int': 'an integer', 'bool': 'true or false',
+                    'str': 'a string'}.get(expected, expected)
+            hint = (f' (write {float(value)!r})' if expected == 'float' and
+                    isinstance(value, int) and not isinstance(value, bool) else '')
+            wrong = f'must be {kind}{hint}'
+            return f'parameter {full}{given}: {wrong}' + (f'; {reason}' if reason else '')
+        return f'parameter {full}{given}: {reason or str(exc).splitlines()[0]}'
 
     def _reason(self, node, name: str, defaults: dict) -> str | None:
         override = getattr(node, '_parameter_overrides', {}).get(self._prefix + name)

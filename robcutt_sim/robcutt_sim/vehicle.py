@@ -26,7 +26,8 @@ import math
 import os
 
 import numpy as np
-from robcutt_common.control_rate import CONTROL_PERIOD, STALE_PERIODS, STALE_TIMEOUT
+from robcutt_common.control_rate import (CONTROL_PERIOD, STALE_PERIODS, STALE_TIMEOUT,
+                                         TIMEOUT_MAX)
 from robcutt_common.fin import FinSetpoint
 from robcutt_common.param_files import node_parameters
 from robcutt_common.spec import algorithm_parameters, from_mapping, param, validate
@@ -52,7 +53,7 @@ class VehicleParams:
     work_volume: WorkVolumeParams = dataclasses.field(default=WorkVolumeParams())
     period: float = param(CONTROL_PERIOD, "control period h (Sec. VI; the scenario's, fixed "
                           'at start)', 's', min=0.0, min_exclusive=True, read_only=True)
-    substeps: int = param(2, 'fixed RK4 sub-steps per period', '', min=1)
+    substeps: int = param(2, 'fixed RK4 sub-steps per period', '', min=1, max=1000)
     initial_pose: tuple = param((0.498, 0.592, 0.348, 6.172),
                                 'initial (x, y, z, psi) (Sec. VI, experiment 1)',
                                 'm, m, m, rad')
@@ -61,7 +62,7 @@ class VehicleParams:
     command_timeout: float = param(STALE_TIMEOUT, 'a fin command older than this '
                                    f'({STALE_PERIODS} periods) is '
                                    'replaced by the safe command (robcutt_sim.watchdog)', 's',
-                                   min=0.0, min_exclusive=True)
+                                   min=0.0, min_exclusive=True, max=TIMEOUT_MAX)
 
     def __post_init__(self):
         validate(self)

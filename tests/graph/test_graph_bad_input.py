@@ -57,16 +57,35 @@ def test_an_invalid_parameter_is_rejected_with_a_reason_and_the_old_value_stays(
         assert stop(proc) == 0
 
 
-@pytest.mark.parametrize('executable, override, reason', [
-    ('guidance', ['-p', 'lookahead:=-0.3'], 'lookahead = -0.3 m: must be > 0.0 m'),
-    ('path_generator', ['-p', 'turns:=-1'], 'turns'),
-])
-def test_an_invalid_parameter_at_start_up_stops_the_node_with_the_reason(executable, override,
-                                                                          reason):
-    out = subprocess.run([executable_path('robcutt_guidance', executable), '--ros-args',
-                          *override], capture_output=True, text=True, timeout=60)
-    assert out.returncode == 2
-    assert reason in out.stderr + out.stdout
+# Issue 22, defects 16 and 17: a value out of range, or an integer for a double, named:
+# "cannot start: configure failed" (b0), or an activation failure without a reason
+# anywhere (turns), before.
+@pytest.mark.parametrize('package, executable, override, reason', [
+    ('robcutt_guidance', 'guidance', ['-p', 'lookahead:=-0.3'],
+     'lookahead = -0.3 m: must be > 0.0 m'),
+    ('robcutt_guidance', 'path_generator', ['-p', 'turns:=-1'], 'turns'),
+    ('robcutt_guidance', 'path_generator', ['-p', 'turns:=10000000'],
+     'parameter turns = 10000000: PathGeneratorParams.turns = 10000000: must be <= 100'),
+    ('robcutt_control', 'heading_controller', ['-p', 'b0:=-1'],
+     'parameter b0 = -1: must be a double (write -1.0); ControllerParams.b0 = -1.0 '
+     'x-derivative per normalised effort: must be > 0.0'),
+    ('robcutt_control', 'heading_controller', ['-p', 'b0:=2'],
+     'parameter b0 = 2: must be a double (write 2.0)'),
+    ('robcutt_sim', 'vehicle', ['-p', 'node.lockstep_timeout:=1e9'],
+     'lockstep_timeout = 1000000000.0 s: must be <= 600.0 s'),
+    ('robcutt_guidance', 'guidance', ['-p', 'node.input_publishers:=pose'],
+     "node.input_publishers: 'pose': expected TOPIC=NODE"),
+], ids=['lookahead', 'turns-negative', 'turns-huge', 'b0-integer-negative', 'b0-integer',
+        'vehicle-timeout', 'input-publishers'])
+def test_an_invalid_parameter_at_start_up_stops_the_node_with_the_reason(package, executable,
+                                                                          override, reason):
+    out = subprocess.run([executable_path(package, executable), '--ros-args', *override],
+                         capture_output=True, text=True, timeout=120)
+    text = out.stderr + out.stdout
+    assert out.returncode == 2, text
+    assert reason in text and 'Traceback' not in text, text
+    fatal = [line for line in text.splitlines() if 'cannot start' in line]
+    assert len(fatal) == 1 and len(fatal[0]) < 1000, text
 
 
 def test_stale_efforts_give_the_safe_fin_command_and_nan_never_reaches_the_fins(probe,

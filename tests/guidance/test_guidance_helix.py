@@ -63,7 +63,7 @@ def test_target_in_start_direction():
     (dict(radius=-1.0), r'radius .*> 0'),
     (dict(radius=float('nan')), r'radius .*finite'),
     (dict(turns=1.5), r'turns .*integer'),
-    (dict(turns=-1), r'turns .*>= 0'),
+    (dict(turns=-1), r'turns .*must be in \[0, 100\]'),
     (dict(turns=True), r'turns .*integer'),
     (dict(start=(float('nan'), 1.0, 0.0)), r'start .*finite'),
     (dict(target=(2.3, 0.9, float('inf'))), r'target .*finite'),

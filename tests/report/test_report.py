@@ -167,6 +167,69 @@ def test_missing_helical_path_is_an_error(tmp_path, capsys):
     assert 'HelicalPath' in capsys.readouterr().err
 
 
+def _chunks(data: bytes) -> list:
+    """Offsets of the Chunk records (opcode 0x06) of an MCAP file's bytes."""
+    import struct
+    out, off = [], 8                         # after the magic
+    while off + 9 <= len(data):
+        op, length = data[off], struct.unpack('<Q', data[off + 1:off + 9])[0]
+        if op == 0x06:
+            out.append(off)
+        off += 9 + length
+    return out
+
+
+def _corrupted_copy(bag, tmp_path, name: str, mutate):
+    """A copy of the bag folder whose .mcap file is ``mutate(bytes, first chunk offset)``."""
+    import shutil
+    out = tmp_path / name
+    shutil.copytree(bag, out)
+    (mcap,) = out.glob('*.mcap')
+    data = mcap.read_bytes()
+    mcap.write_bytes(mutate(data, _chunks(data)[0]))
+    return out
+
+
+def _flip_compressed(data: bytes, chunk: int) -> bytes:
+    """Invert 64 bytes in the middle of the first chunk's zstd frame."""
+    import struct
+    body = chunk + 9
+    name_len = struct.unpack('<I', data[body + 28:body + 32])[0]
+    records = body + 32 + name_len + 8
+    return data[:records + 16] + bytes(b ^ 0xFF for b in data[records + 16:records + 80]) \
+        + data[records + 80:]
+
+
+def _huge_size(data: bytes, chunk: int) -> bytes:
+    """Claim an uncompressed size of 2^63 bytes for the first chunk."""
+    import struct
+    body = chunk + 9
+    return data[:body + 16] + struct.pack('<Q', 2 ** 63) + data[body + 24:]
+
+
+@pytest.mark.parametrize('mutate', [_flip_compressed, _huge_size], ids=['zstd', 'size'])
+def test_a_corrupt_chunk_is_one_line_and_exit_2(bag, tmp_path, capsys, mutate):
+    """A chunk the decompressor refuses (ZstdError) or whose size overflows (the
+    OverflowError of issue 22): a one-line reason naming the bag, never a traceback."""
+    broken = _corrupted_copy(bag, tmp_path, 'broken', mutate)
+    assert cli.main([str(broken), '--out', str(tmp_path / 'o')]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f'report: {broken}: not a readable MCAP bag (') and \
+        err.count('\n') == 1 and len(err) < 1000, err
+
+
+@pytest.mark.parametrize('text', ['rosbag2_bagfile_information: [unclosed\n',
+                                  'rosbag2_bagfile_information: {}\n',
+                                  'a: 1\na: 2\n'], ids=['parser', 'no-files', 'duplicate'])
+def test_a_malformed_metadata_yaml_is_one_line_and_exit_2(bag, tmp_path, capsys, text):
+    """metadata.yaml goes through the one YAML reader: its error names the file."""
+    broken = _corrupted_copy(bag, tmp_path, 'meta', lambda data, chunk: data)
+    (broken / 'metadata.yaml').write_text(text)
+    assert cli.main([str(broken), '--out', str(tmp_path / 'o')]) == 2
+    err = capsys.readouterr().err
+    assert f'{broken}/metadata.yaml' in err and err.count('\n') == 1, err
+
+
 def test_find_topic_matches_suffix_and_type():
     available = {'/robcutt/helical_path/samples': 'nav_msgs/msg/Path',
                  '/robcutt/helical_path': 'robcutt_msgs/msg/HelicalPath',

@@ -11,7 +11,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 from robcutt_common.spec import param, validate
-from robcutt_guidance.los import LosParams
+from robcutt_guidance.los import GOAL_TOLERANCE_MAX, LosParams, SPEED_MAX
 from robcutt_ros.ros_params import INT64_MAX, INT64_MIN, ParameterBinding, descriptor_range
 
 DBL_MAX = sys.float_info.max
@@ -101,9 +101,12 @@ def test_describe_shows_one_sided_ranges_across_contexts(two_contexts):
     answer = call(DescribeParameters, 'describe_parameters', DescribeParameters.Request(
         names=['lookahead', 'goal_tolerance', 'surge_speed', 'reach_samples']))
     d = {x.name: x for x in answer.descriptors}
-    for name in ('lookahead', 'goal_tolerance', 'surge_speed'):
+    # a one-sided bound gets the double's largest value on the other side; the upper
+    # bounds of robcutt_guidance.los (gamma_g <= 10 m, u_d <= 2 m/s) are shown as they are
+    for name, top in (('lookahead', DBL_MAX), ('goal_tolerance', GOAL_TOLERANCE_MAX),
+                      ('surge_speed', SPEED_MAX)):
         (r,) = d[name].floating_point_range
-        assert (r.from_value, r.to_value) == (0.0, DBL_MAX), name
+        assert (r.from_value, r.to_value) == (0.0, top), name
     assert 'range (0.0, inf]' in d['lookahead'].description
     (r,) = d['reach_samples'].integer_range
     assert (r.from_value, r.to_value, r.step) == (1, INT64_MAX, 1)

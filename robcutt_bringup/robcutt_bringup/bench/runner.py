@@ -236,12 +236,19 @@ def _pool_completed(cases: list, jobs: int) -> Iterator[tuple]:
     # fork: the workers inherit the imported modules; nothing here holds a thread or
     # a ROS context.
     ctx = multiprocessing.get_context('fork')
-    with ctx.Pool(processes=min(jobs, len(cases))) as pool:
+    with ctx.Pool(processes=min(jobs, len(cases)), initializer=_worker_signals) as pool:
         results = pool.imap_unordered(_indexed_safe, list(enumerate(cases)), chunksize=1)
         for i, result, exc in results:
             if exc is not None:
                 raise CaseError(i, cases[i], exc)
             yield i, result
+
+
+def _worker_signals() -> None:
+    """Leave Ctrl-C to the parent (it ends the pool); SIGTERM ends a worker quietly."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def _indexed_safe(item: tuple) -> tuple:
@@ -268,7 +275,7 @@ def _dask_completed(cases: list, jobs: int, scheduler: str | None) -> Iterator[t
     try:
         try:
             client = Client(address, timeout='10s')
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError) as exc:   # ValueError: a bad address
             raise ConnectionError(f'cannot reach the Dask scheduler {scheduler}: {exc}') \
                 from None
         with client:

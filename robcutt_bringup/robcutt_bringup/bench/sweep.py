@@ -36,7 +36,8 @@ import time
 import numpy as np
 from robcutt_bringup.bench.runner import CaseError, default_jobs, ENGINES, run_many
 from robcutt_bringup.run import cli_options as cli
-from robcutt_bringup.scenario import parse_override
+from robcutt_bringup.scenario import parse_override, SEED_MAX
+from robcutt_common.help_text import one_line
 from robcutt_common.param_files import parse_yaml
 
 # Metrics summarised (keys of run_case's dict); landed and reached are counted.
@@ -47,6 +48,11 @@ METRICS = ('landing_time_s', 'max_error_after_landing_m', 'rms_error_after_landi
            'freq_left_hz_at_limit_after_landing', 'freq_right_hz_at_limit_after_landing',
            'deflection_rad_at_limit_after_landing', 'wall_time_s')
 COUNTS = ('landed', 'reached')
+RUNS_MAX = 100_000   # [-] runs of one sweep (each is checked before the first starts)
+JOBS_MAX = 256       # [-] local worker processes at most (and never more than the runs)
+# a Dask scheduler address: SCHEME://HOST:PORT (the schemes of dask.distributed's comms)
+_SCHEDULER = re.compile(r'^(tcp|tls|ws|wss|ucx)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+):'
+                        r'(\d{1,5})$')
 _DRAW = re.compile(r'^\s*([A-Za-z_][\w.]*)\s*=\s*(uniform|normal|choice)\s*\((.*)\)\s*$')
 
 
@@ -94,6 +100,50 @@ def plan(scenario: str, runs: int, draws: list, fixed: list | tuple = (),
         drawn = [d.override(d.sample(rng)) for d in draws]
         cases.append((scenario, first_seed + i, tuple(list(fixed) + drawn), time_limit))
     return cases
+
+
+def check_cases(scenario: str, cases: list, fixed, time_limit) -> None:
+    """Check every run's parameters before the first starts; ValueError naming the run.
+
+    The scenario is loaded once; each distinct set of drawn values is applied on top of it
+    (as ``--set``) and checked as ``simulate`` checks its one run.
+    """
+    from robcutt_bringup.closed_loop import check_parameters
+    from robcutt_bringup.scenario import load_scenario, with_overrides
+    base = load_scenario(scenario, list(fixed), time_limit=time_limit)
+    check_parameters(base)
+    checked = set()
+    for i, case in enumerate(cases):
+        drawn = tuple(case[2][len(fixed):])
+        if not drawn or drawn in checked:
+            continue
+        checked.add(drawn)
+        try:
+            check_parameters(with_overrides(base, drawn))
+        except ValueError as exc:
+            raise ValueError(f'run {i} (seed {case[1]}, {list(drawn)}): {exc}') from None
+
+
+def check_limits(args) -> int:
+    """Check the sweep's size, seeds and engine; return the worker count to use.
+
+    ``--jobs`` is capped at the run count and at ``JOBS_MAX``; the report says so.
+    """
+    if not 1 <= args.runs <= RUNS_MAX:
+        raise ValueError(f'--runs {args.runs}: must be in [1, {RUNS_MAX}]')
+    last = args.first_seed + args.runs - 1
+    if last > SEED_MAX:
+        raise ValueError(f'--first-seed {args.first_seed} with --runs {args.runs}: the last '
+                         f'run would have seed {last} > {SEED_MAX} (seeds are 32-bit)')
+    if args.scheduler is not None and args.engine != 'dask':
+        raise ValueError('--scheduler needs --engine dask')
+    if args.scheduler is not None:
+        m = _SCHEDULER.match(args.scheduler)
+        if not m or not 1 <= int(m.group(3)) <= 65535:
+            raise ValueError(f'--scheduler {args.scheduler[:80]!r}: expected SCHEME://HOST:'
+                             'PORT with SCHEME tcp, tls, ws, wss or ucx (e.g. '
+                             'tcp://10.0.0.5:8786)')
+    return min(args.jobs, args.runs, JOBS_MAX)
 
 
 def statistics(results: list) -> dict:
@@ -161,25 +211,16 @@ def _progress_printer(total_wall0: float):
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        if args.runs < 1:
-            raise ValueError(f'--runs {args.runs}: must be >= 1')
-        if args.scheduler is not None and args.engine != 'dask':
-            raise ValueError('--scheduler needs --engine dask')
+        asked, args.jobs = args.jobs, check_limits(args)
         if args.json:
             cli.check_output_file(args.json, '--json')
         draws = [Draw(d) for d in args.draws]
         cases = plan(args.scenario, args.runs, draws, args.overrides, args.first_seed,
                      args.draw_seed, args.time_limit)
         # fail fast on a bad parameter, before starting the pool: every run's draws
-        from robcutt_bringup.closed_loop import check_parameters
-        from robcutt_bringup.scenario import load_scenario
-        for i, case in enumerate(cases):
-            try:
-                check_parameters(load_scenario(args.scenario, list(case[2])))
-            except ValueError as exc:
-                raise ValueError(f'run {i} (seed {case[1]}, {list(case[2])}): {exc}') from None
+        check_cases(args.scenario, cases, args.overrides, args.time_limit)
     except ValueError as exc:
-        print(f'sweep: {exc}', file=sys.stderr)
+        print(f'sweep: {one_line(str(exc))}', file=sys.stderr)
         return 2
     from robcutt_bringup.bench.resources import machine_line
     print(machine_line(), flush=True)
@@ -199,9 +240,10 @@ def main(argv=None) -> int:
           f'{args.first_seed + args.runs - 1}, draws {args.draws or "none"}, '
           f'fixed {args.overrides or "none"}')
     print(format_table(stats))
-    where = (f'{args.jobs} processes' if args.engine == 'processes' else
+    capped = f' (--jobs {asked} capped)' if asked != args.jobs else ''
+    where = (f'{args.jobs} processes{capped}' if args.engine == 'processes' else
              f'the Dask cluster at {args.scheduler}' if args.scheduler else
-             f'a Dask LocalCluster of {args.jobs} workers')
+             f'a Dask LocalCluster of {args.jobs} workers{capped}')
     print(f'\n{args.runs} runs in {wall:.0f} s wall on {where} '
           f'({wall / args.runs:.2f} s per run); load average at the end '
           f'{os.getloadavg()[0]:.2f}')

@@ -15,6 +15,7 @@ from robcutt_bringup.run import cli_options as cli
 from robcutt_bringup.run.run_options import prepare
 from robcutt_common.isolation import isolate_environment
 from robcutt_ros.node_main import PROFILE_ENV
+from robcutt_ros.ros_names import check_namespace as check_ros_namespace
 
 EXIT_INCOMPLETE = cli.EXIT_INCOMPLETE
 
@@ -81,6 +82,19 @@ def _add_supervision_arguments(parser: argparse.ArgumentParser) -> None:
                         'launcher configures and activates them in dependency order)')
 
 
+def check_namespace(namespace: str) -> str:
+    """Return ``--namespace`` without its leading '/', checked by ROS's own rules.
+
+    Not empty (the run's topics must not be global); ValueError naming the flag.
+    """
+    name = namespace[1:] if namespace.startswith('/') else namespace
+    if not name:
+        raise ValueError(f'--namespace {namespace!r}: must name a namespace (the nodes and '
+                         'their topics live in it)')
+    check_ros_namespace('/' + name, '--namespace')
+    return name
+
+
 def check(args: argparse.Namespace) -> tuple:
     """Check everything that can be checked before a node starts.
 
@@ -89,6 +103,7 @@ def check(args: argparse.Namespace) -> tuple:
     range only gets a warning on stderr.
     """
     scenario = prepare(args)
+    args.namespace = check_namespace(args.namespace)
     if args.record:
         cli.check_new_folder(args.record, '--record')
     if args.run_dir:

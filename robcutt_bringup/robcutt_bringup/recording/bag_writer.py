@@ -499,9 +499,14 @@ def recover(bag_path: str) -> Recovery:
 def bag_file_name(bag_path: str) -> str:
     meta_path = os.path.join(bag_path, 'metadata.yaml')
     if os.path.isfile(meta_path):
-        with open(meta_path, encoding='utf-8') as stream:
-            info = yaml.safe_load(stream)['rosbag2_bagfile_information']
-        return os.path.basename(info['relative_file_paths'][0])
+        from robcutt_common.param_files import load_yaml   # the one YAML reader: its limits
+        meta = load_yaml(meta_path, 'bag metadata')
+        try:
+            info = meta['rosbag2_bagfile_information']
+            return os.path.basename(str(info['relative_file_paths'][0]))
+        except (TypeError, KeyError, IndexError):
+            raise ValueError(f'bag metadata {meta_path}: no rosbag2_bagfile_information.'
+                             'relative_file_paths') from None
     candidates = sorted(f for f in os.listdir(bag_path) if f.endswith('.mcap'))
     if not candidates:
         raise FileNotFoundError(f'{bag_path}: no .mcap file in the bag folder')

@@ -19,6 +19,7 @@ from robcutt_bringup.analysis.metrics import fin_limits_of, FIN_NAMES, path_erro
 from robcutt_bringup.report.extract import load_run, ReportError, RunSeries
 from robcutt_bringup.run import cli_options as cli
 from robcutt_bringup.scenario import MetricsParams
+from robcutt_common.help_text import one_line
 
 _DEFAULT_METRICS = MetricsParams()
 
@@ -102,18 +103,39 @@ def markdown(report: dict) -> str:
     return '\n'.join(lines)
 
 
-def read_bag(bag: str) -> RunSeries:
-    """``load_run`` with every way a file can fail to be a bag turned into ReportError."""
+def _corrupt_data_errors() -> tuple:
+    """Return what the MCAP reader and its decompressors raise for a damaged file.
+
+    A torn record, a bad length (``struct.error``, ``OverflowError`` for a size beyond
+    memory, ``MemoryError``), a chunk the decompressor refuses (``zstandard.ZstdError``,
+    lz4's ``RuntimeError``), a message that does not deserialize.
+    """
     from mcap.exceptions import McapError
+    errors = [McapError, struct.error, EOFError, OverflowError, MemoryError,
+              UnicodeDecodeError, RuntimeError]
+    try:
+        import zstandard
+        errors.append(zstandard.ZstdError)
+    except ImportError:
+        pass
+    return tuple(errors)
+
+
+def read_bag(bag: str) -> RunSeries:
+    """``load_run`` with every way a file can fail to be a bag turned into ReportError.
+
+    A bag whose file has no summary (a recorder that was killed) is named with the
+    command that makes it readable.
+    """
     try:
         return load_run(bag)
     except ReportError:
         raise
-    except (McapError, struct.error, EOFError) as exc:
-        raise ReportError(f'{bag}: not a readable MCAP bag ({type(exc).__name__}: '
-                          f'{str(exc) or "truncated"})') from None
     except OSError as exc:
         raise ReportError(f'{bag}: cannot read ({exc.strerror or exc})') from None
+    except _corrupt_data_errors() as exc:
+        raise ReportError(f'{bag}: not a readable MCAP bag ({type(exc).__name__}: '
+                          f'{one_line(str(exc), 200) or "truncated"})') from None
 
 
 def make_report(bag: str, out_dir: str, threshold: float, dwell: float) -> dict:
@@ -178,7 +200,7 @@ def main(argv=None) -> int:
     try:
         report = make_report(args.bag, args.out, args.landing_threshold, args.landing_dwell)
     except (ReportError, ValueError, OSError) as exc:   # missing data, unfinished bag, no file
-        print(f'report: {exc}', file=sys.stderr)
+        print(f'report: {one_line(str(exc))}', file=sys.stderr)
         return 2
     print(f"report: {len(report['figures'])} figures, metrics.json and metrics.md in "
           f'{args.out}')

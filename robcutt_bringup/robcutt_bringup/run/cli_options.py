@@ -6,7 +6,8 @@
 * Argument types that reject a bad value with argparse's usage and exit 2, naming the
   flag: :func:`time_limit`, :func:`non_negative_int`, :func:`domain_id`, :func:`seed`.
 * Output paths are checked before a run starts (:func:`check_output_file`,
-  :func:`check_new_folder`): a run must not end in a ``FileNotFoundError``.
+  :func:`check_new_folder`, by creating and removing a probe file): a run must not end
+  in a ``FileNotFoundError``.
 
 ROS-free.
 """
@@ -14,11 +15,11 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import signal
 import sys
 
-from robcutt_common.help_text import exit_codes_block, plain
+from robcutt_common import isolation, output_paths
+from robcutt_common.help_text import exit_codes_block, OneLineParser, plain
 
 # Exit codes of simulate / bringup / report / sweep (and, for 0 and 2, of every node).
 EXIT_OK = 0                  # done; for a run: the target was reached
@@ -67,8 +68,11 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
         return text
 
 
-class ArgumentParser(argparse.ArgumentParser):
-    """An option without a help text still shows its default in ``--help``."""
+class ArgumentParser(OneLineParser):
+    """An option without a help text still shows its default in ``--help``.
+
+    An error is one line naming the flag (``OneLineParser``).
+    """
 
     def add_argument(self, *args, **kwargs):
         action = super().add_argument(*args, **kwargs)
@@ -127,71 +131,26 @@ def finite_float(text: str) -> float:
     return value
 
 
-# The RTPS well-known ports (DDS-RTPS 2.2, sec. 9.6.1.1, Fast DDS's defaults):
-#   port = PB + DG * domain + offset (+ PG * participant for the unicast ports)
-# with PB = 7400, DG = 250, PG = 2 and offsets d0 = 0, d1 = 10, d2 = 1, d3 = 11. The
-# highest port of a domain is its user unicast port of the last participant,
-# PB + DG*domain + d3 + PG*(participants - 1); it must fit in 16 bits (65535).
-RTPS_PB, RTPS_DG, RTPS_PG, RTPS_D3 = 7400, 250, 2, 11
-PORT_MAX = 65535
-# Participants one run needs on its domain: 7 nodes, recorder, launcher monitor, and room
-# for restarts, ros2 CLI tools and test probes.
-PARTICIPANTS = 32
-
-
-def max_domain_id(participants: int = PARTICIPANTS) -> int:
-    """Return the largest domain ID whose ports fit for ``participants`` participants.
-
-    232 for up to 63 participants (PB + 250*232 + 11 + 2*62 = 65535).
-    """
-    return (PORT_MAX - RTPS_PB - RTPS_D3 - RTPS_PG * (participants - 1)) // RTPS_DG
+# The RTPS port formula and the domain-ID range: robcutt_common.isolation (shared with
+# every node's start-up check of ROS_DOMAIN_ID).
+PARTICIPANTS = isolation.PARTICIPANTS
+PORT_MAX = isolation.PORT_MAX
+max_domain_id = isolation.max_domain_id
+ephemeral_overlap = isolation.ephemeral_overlap
 
 
 def domain_id(text: str) -> int:
     """Parse ``--domain-id``: an integer from 0 to :func:`max_domain_id`."""
-    value = integer(text)
-    hi = max_domain_id()
-    if not 0 <= value <= hi:
-        raise argparse.ArgumentTypeError(
-            f'{value}: must be in [0, {hi}] (RTPS ports 7400 + 250*ID + 11 + 2*participant '
-            f'must stay <= {PORT_MAX} for {PARTICIPANTS} participants)')
-    return value
-
-
-def ephemeral_overlap(domain: int, participants: int = PARTICIPANTS) -> tuple | None:
-    """Return the kernel's ephemeral port range if the domain's ports fall inside it, else None.
-
-    A DDS port inside ``/proc/sys/net/ipv4/ip_local_port_range`` can be taken by any
-    outgoing connection; ROS 2 advises IDs 0-101 and 215-232 on Linux for that reason.
-    """
     try:
-        with open('/proc/sys/net/ipv4/ip_local_port_range') as f:
-            lo, hi = (int(v) for v in f.read().split())
-    except (OSError, ValueError):
-        return None
-    first = RTPS_PB + RTPS_DG * domain
-    last = first + RTPS_D3 + RTPS_PG * (participants - 1)
-    return (lo, hi) if first <= hi and last >= lo else None
+        return isolation.check_domain_id(text, 'domain id')
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix('domain id = ')) from None
 
 
-# --- output paths: checked before the run ---
+# --- output paths: checked before the run (robcutt_common.output_paths) ---
 
-def check_output_file(path: str, flag: str) -> str:
-    """Check a file the run will write at its end.
-
-    Its folder must exist and be writable, and it must not be a folder. Returns ``path``; raises
-    ValueError naming ``flag``.
-    """
-    folder = os.path.dirname(os.path.abspath(path))
-    if os.path.isdir(path):
-        raise ValueError(f'{flag} {path}: is a folder; give a file name')
-    if not os.path.isdir(folder):
-        raise ValueError(f'{flag} {path}: folder {folder} does not exist')
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise ValueError(f'{flag} {path}: folder {folder} is not writable')
-    if os.path.exists(path) and not os.access(path, os.W_OK):
-        raise ValueError(f'{flag} {path}: file is not writable')
-    return path
+check_output_file = output_paths.check_output_file
+check_new_folder = output_paths.check_new_folder
 
 
 def output_file_ok(path: str | None, flag: str, prog: str) -> bool:
@@ -207,28 +166,6 @@ def output_file_ok(path: str | None, flag: str, prog: str) -> bool:
         print(f'{prog}: {exc}', file=sys.stderr)
         return False
     return True
-
-
-def check_new_folder(path: str, flag: str, may_exist: bool = False) -> str:
-    """Check a folder the run will create.
-
-    It must not exist (unless ``may_exist`` and it is a folder), and its parent must exist and be
-    writable.
-    """
-    if os.path.exists(path):
-        if not may_exist:
-            raise ValueError(f'{flag} {path}: exists; choose a new folder')
-        if not os.path.isdir(path):
-            raise ValueError(f'{flag} {path}: exists and is not a folder')
-        if not os.access(path, os.W_OK | os.X_OK):
-            raise ValueError(f'{flag} {path}: folder is not writable')
-        return path
-    parent = os.path.dirname(os.path.abspath(path.rstrip(os.sep) or path))
-    if not os.path.isdir(parent):
-        raise ValueError(f'{flag} {path}: parent folder {parent} does not exist')
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise ValueError(f'{flag} {path}: parent folder {parent} is not writable')
-    return path
 
 
 def _bounded(parse, rule: str, low, name: str):

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from robcutt_common.control_rate import STALE_PERIODS, STALE_TIMEOUT
+from robcutt_common.control_rate import STALE_PERIODS, STALE_TIMEOUT, TIMEOUT_MAX
 from robcutt_common.spec import param, validate
 
 
@@ -15,7 +15,7 @@ class StaleInputSettings:
                                  'periods) give the safe '
                                  'output: no effort from a controller, the safe fin '
                                  'command from the allocation', 's', min=0.0,
-                                 min_exclusive=True)
+                                 min_exclusive=True, max=TIMEOUT_MAX)
 
     def __post_init__(self):
         validate(self)
