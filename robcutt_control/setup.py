@@ -23,10 +23,10 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'surge_controller = robcutt_control.nodes.surge_controller_node:main',
-            'heading_controller = robcutt_control.nodes.heading_controller_node:main',
-            'depth_controller = robcutt_control.nodes.depth_controller_node:main',
-            'fin_allocation = robcutt_control.nodes.fin_allocation_node:main',
+            'surge_controller = robcutt_control.nodes.entry:surge_controller',
+            'heading_controller = robcutt_control.nodes.entry:heading_controller',
+            'depth_controller = robcutt_control.nodes.entry:depth_controller',
+            'fin_allocation = robcutt_control.nodes.entry:fin_allocation',
         ],
     },
 )

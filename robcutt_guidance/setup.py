@@ -23,9 +23,9 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'path_generator = robcutt_guidance.nodes.path_generator_node:main',
-            'guidance = robcutt_guidance.nodes.guidance_node:main',
-            'markers = robcutt_guidance.nodes.markers_node:main',
+            'path_generator = robcutt_guidance.nodes.entry:path_generator',
+            'guidance = robcutt_guidance.nodes.entry:guidance',
+            'markers = robcutt_guidance.nodes.entry:markers',
         ],
     },
 )

@@ -23,7 +23,7 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'vehicle = robcutt_sim.nodes.vehicle_node:main',
+            'vehicle = robcutt_sim.nodes.entry:vehicle',
         ],
     },
 )

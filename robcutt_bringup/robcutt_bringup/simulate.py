@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 
 from robcutt_bringup import closed_loop
@@ -19,8 +20,11 @@ from robcutt_bringup.run import cli_options as cli
 from robcutt_bringup.run.run_log import format_summary
 from robcutt_bringup.run.run_options import add_run_arguments, exit_code, prepare
 from robcutt_bringup.run.trajectory import trajectory_columns, write_csv
+from robcutt_common import stop_signals
+from robcutt_common.help_text import one_line
 
-EXIT_CODES = (cli.EXIT_OK, cli.EXIT_USAGE, cli.EXIT_NOT_REACHED, cli.EXIT_SIGINT)
+EXIT_CODES = (cli.EXIT_OK, cli.EXIT_FAILED, cli.EXIT_USAGE, cli.EXIT_NOT_REACHED,
+              cli.EXIT_SIGINT, cli.EXIT_SIGTERM)
 
 
 def build_parser(prog: str = 'simulate') -> argparse.ArgumentParser:
@@ -34,7 +38,7 @@ def main(argv=None) -> int:
     try:
         scenario = prepare(args)
     except ValueError as exc:
-        print(f'simulate: {exc}', file=sys.stderr)
+        print(f'simulate: {one_line(str(exc))}', file=sys.stderr)
         return cli.EXIT_USAGE
     seed = scenario.seed if args.seed is None else args.seed
     try:     # a SIGINT right after the first line is an interrupted run too
@@ -42,12 +46,18 @@ def main(argv=None) -> int:
               file=sys.stderr, flush=True)
         result = closed_loop.run(scenario, args.seed)
     except ValueError as exc:     # a value the start-up checks cannot see (one line)
-        print(f'simulate: {exc}', file=sys.stderr)
+        print(f'simulate: {one_line(str(exc))}', file=sys.stderr)
         return cli.EXIT_USAGE
-    except KeyboardInterrupt:
-        print('simulate: interrupted (SIGINT) before the run ended; no summary, no files',
-              file=sys.stderr)
-        return cli.EXIT_SIGINT
+    except ArithmeticError as exc:   # the model overflowed: no traceback, but not a success
+        print(f'simulate: the run failed numerically ({type(exc).__name__}: '
+              f'{one_line(str(exc), 200)}); the parameters are outside what the model '
+              'handles', file=sys.stderr)
+        return cli.EXIT_FAILED
+    except KeyboardInterrupt:     # SIGINT or SIGTERM (robcutt_common.stop_signals)
+        signum = stop_signals.received() or signal.SIGINT
+        print(f'simulate: interrupted ({stop_signals.signal_name(signum)}) before the run '
+              'ended; no summary, no files', file=sys.stderr)
+        return 128 + signum
     summary = result.summary()
     print(json.dumps(summary, indent=2) if args.json else format_summary(summary))
     if args.trajectory:

@@ -1,6 +1,10 @@
 """The ``main()`` of every robcutt node: init, spin, clean shutdown, clear exit codes.
 
-* Ctrl-C / SIGTERM / external shutdown: exit 0 after destroying the node.
+* Ctrl-C / SIGTERM / external shutdown: exit 0 after destroying the node. From the
+  entry point's first line (:mod:`robcutt_common.stop_signals`) a signal is noted, so one
+  during the imports, the argument checks, ``rclpy.init`` or the node's construction and
+  start-up ends the node once it is built, without a traceback; rclpy's own handlers
+  (which wake the executor and shut the context down) are installed when the spin starts.
 * The launcher starts nodes so that they get SIGTERM when it dies.
 * A stop is bounded: once a node starts to stop (its spin has ended, or the vehicle's
   handler took a signal), the process has ``STOP_DEADLINE`` to destroy its node and shut
@@ -10,8 +14,11 @@
   closes its bag, which the launcher bounds with its own timeout.
 * ``kill -USR1 <pid>`` writes every thread's stack to stderr and the node goes on
   (``faulthandler.register``): where a node that does not stop is stuck.
-* A ``ValueError`` while building or starting the node (an invalid parameter, a bad
-  ``$ROBCUTT_EXECUTOR`` or ``$ROBCUTT_PROFILE``): logged as fatal with its reason, exit 2.
+* A ``ValueError``, an rclpy parameter or name error while building or starting the node
+  (an invalid parameter, a bad ``$ROBCUTT_EXECUTOR`` or ``$ROBCUTT_PROFILE``): logged as
+  fatal with its reason (the parameter named), exit 2. A ``ROS_DOMAIN_ID`` outside
+  0-232, a bad ``__ns``/``__node`` remap or a ``--params-file`` our YAML reader refuses:
+  one line, exit 2, before ``rclpy.init``.
 * Command line: ``--help`` prints the node's description, its parameters with the
   values of ``share/<package>/config/<node>.yaml`` and the exit codes, and exits 0; any
   other argument outside ``--ros-args ... [--]`` (a bad flag), or a malformed
@@ -49,9 +56,12 @@ import sys
 from typing import Callable, Iterator, Mapping
 
 import rclpy
+from rclpy.exceptions import NameValidationException, ParameterException
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
+from rclpy.signals import install_signal_handlers, SignalHandlerOptions
 
-from robcutt_common.help_text import exit_codes_block, plain
+from robcutt_common import stop_signals
+from robcutt_common.help_text import exit_codes_block, one_line, OneLineParser, plain
 
 EXECUTOR_ENV = 'ROBCUTT_EXECUTOR'
 EXECUTORS = ('events', 'single')
@@ -70,6 +80,8 @@ NODE_EXIT_CODES = {
                  'stacks are in the log)',
     EXIT_USAGE: 'bad argument, malformed --ros-args or invalid parameter',
 }
+# What a node's construction or start-up raises for a bad input: exit 2 with the reason.
+USAGE_ERRORS = (ValueError, ParameterException, NameValidationException)
 
 
 def _default_parameters(package: str, name: str) -> str:
@@ -109,23 +121,49 @@ def command_line(name: str, doc: str | None, args=None, *, package: str | None =
         parameters = _default_parameters(package, name)
     epilog = ((parameters + '\n\n') if parameters else '') + exit_codes_block(codes)
     description = plain(doc or '').strip()
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog=name, usage=f'{name} [-h] [--ros-args ROS_ARGS ... [--]]',
         description=description, epilog=epilog,
         formatter_class=argparse.RawDescriptionHelpFormatter)
+    try:
+        check_ros_inputs(argv)
+    except ValueError as exc:
+        print(f'{name}: error: {one_line(str(exc))}', file=sys.stderr)
+        return EXIT_USAGE
     try:
         from rclpy.utilities import remove_ros_args
         user = remove_ros_args(argv)[1:]
     except Exception as exc:        # RCLInvalidROSArgsError: malformed --ros-args section
         reason = str(exc).split(', at ')[0]
-        parser.print_usage(sys.stderr)
-        print(f'{name}: error: --ros-args: {reason}', file=sys.stderr)
+        print(f'{name}: error: --ros-args: {one_line(reason)} (usage: {name} '
+              '[-h] [--ros-args ROS_ARGS ... [--]])', file=sys.stderr)
         return EXIT_USAGE
     try:
         parser.parse_args(user)
     except SystemExit as exc:       # --help (0) or a bad flag (2, usage printed)
         return EXIT_OK if exc.code in (0, None) else EXIT_USAGE
     return None
+
+
+def check_ros_inputs(argv, environ=None) -> None:
+    """Check what rcl would refuse late or unclearly; ValueError naming the input.
+
+    ``ROS_DOMAIN_ID`` (0-232: above, Fast DDS cannot compute its ports and the process
+    dies with exit 1 and no word), the ``__ns`` / ``__node`` remaps (ROS's own rules,
+    :mod:`robcutt_ros.ros_names`) and each ``--params-file`` (our YAML reader's limits:
+    size, depth, anchors, duplicate keys; :mod:`robcutt_common.param_files`).
+    """
+    from robcutt_common.isolation import check_domain_id
+    from robcutt_common.param_files import load_yaml
+    from robcutt_ros.ros_names import check_remaps
+    environ = os.environ if environ is None else environ
+    if environ.get('ROS_DOMAIN_ID', '').strip():
+        check_domain_id(environ['ROS_DOMAIN_ID'])
+    check_remaps(argv)
+    args = list(argv)
+    for i, arg in enumerate(args[:-1]):
+        if arg == '--params-file':
+            load_yaml(args[i + 1], '--params-file')
 
 
 def make_executor(kind: str | None = None, context=None) -> Executor:
@@ -152,8 +190,8 @@ def profile_folder(folder: str | None = None) -> str | None:
     except OSError as exc:
         raise ValueError(f'{PROFILE_ENV}={folder}: cannot create the folder: '
                          f'{exc.strerror}') from None
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise ValueError(f'{PROFILE_ENV}={folder}: folder is not writable')
+    from robcutt_common.output_paths import probe_folder
+    probe_folder(folder, f'{PROFILE_ENV}=', folder)
     return folder
 
 
@@ -233,36 +271,67 @@ def run_node(name: str, factory: Callable[[], object], args=None,
     ``--help`` and bad arguments are answered first (:func:`command_line`), from the
     docstring of the factory's module and the package's ``config/<name>.yaml``.
     """
+    stop_signals.install()        # the entry point did it first; a direct call does it here
     module = sys.modules.get(getattr(factory, '__module__', ''), None)
     code = command_line(name, getattr(module, '__doc__', None), args,
                         package=(getattr(factory, '__module__', '') or '').split('.')[0],
                         exit_codes=exit_codes)
     if code is not None:
         return code
+    if stopped_before_start(name):
+        return EXIT_OK
     dump_stacks_on_sigusr1()
-    # rclpy's own handlers (SignalHandlerOptions.ALL) turn SIGINT and SIGTERM into a
-    # shutdown that wakes the executor; a Python-level handler would not run while the
-    # executor waits in C++, so none is installed here.
+    # SIGINT/SIGTERM stay noted (stop_signals) through the start-up; rclpy's handlers
+    # (a shutdown that wakes the executor) come with the spin (start_and_spin).
     try:
-        rclpy.init(args=args)
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as exc:      # e.g. a --params-file that does not exist or parse
-        print(f'{name}: cannot start: {str(exc).splitlines()[0]}', file=sys.stderr)
+        print(f'{name}: cannot start: {one_line(str(exc).splitlines()[0])}',
+              file=sys.stderr)
         return EXIT_USAGE
+    if stopped_before_start(name):
+        rclpy.try_shutdown()
+        return EXIT_OK
 
     def start_and_spin(node, executor) -> None:
+        if stopped_before_start(name):     # during the node's construction
+            return
         if hasattr(node, 'autostart'):     # a managed node: configure + activate unless
             node.autostart()               # autostart:=false (then ros2 lifecycle set)
         if spin is None:
-            spin_until_shutdown(executor)
-        else:
-            spin(node, executor)
+            if begin_spin(name):
+                spin_until_shutdown(executor)
+        elif not stopped_before_start(name):
+            spin(node, executor)           # its own signal handling (the vehicle's)
     return run_session(name, factory, start_and_spin)
+
+
+def stopped_before_start(name: str) -> bool:
+    """Return True (and say so) if SIGINT/SIGTERM came before the node began to spin."""
+    signum = stop_signals.received()
+    if signum is None:
+        return False
+    print(f'{name}: {stop_signals.signal_name(signum)} before the spin: stopping',
+          file=sys.stderr, flush=True)
+    return True
+
+
+def begin_spin(name: str) -> bool:
+    """Install rclpy's SIGINT/SIGTERM handlers for the spin; False if a stop came first.
+
+    rclpy's handler calls the one it replaces (the noting one), so the check after the
+    install also sees a signal that came during it.
+    """
+    if stopped_before_start(name):
+        return False
+    install_signal_handlers(SignalHandlerOptions.ALL)
+    return not stopped_before_start(name)
 
 
 def run_session(name: str, factory: Callable[[], object],
                 spin: Callable[[object, Executor], None],
                 executor_factory: Callable[[], Executor] = make_executor,
-                usage_errors: tuple = (ValueError,),
+                usage_errors: tuple = USAGE_ERRORS,
                 stop_deadline: float | None = STOP_DEADLINE) -> int:
     """Build the node and its executor, spin, destroy the node; return the exit code.
 
@@ -286,7 +355,7 @@ def run_session(name: str, factory: Callable[[], object],
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except usage_errors as exc:
-        rclpy.logging.get_logger(name).fatal(f'cannot start: {exc}')
+        rclpy.logging.get_logger(name).fatal(f'cannot start: {one_line(str(exc))}')
         code = EXIT_USAGE
     except RuntimeError:
         if rclpy.ok():

@@ -26,7 +26,7 @@ def console_scripts():
         if not os.path.exists(path):
             continue
         text = open(path).read()
-        for m in re.finditer(r"'([\w]+)\s*=\s*[\w.]+:main'", text):
+        for m in re.finditer(r"'([\w]+)\s*=\s*[\w.]+:\w+'", text):
             out.append((package, m.group(1)))
     return out
 

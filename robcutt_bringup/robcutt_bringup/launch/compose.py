@@ -42,12 +42,17 @@ from typing import Callable
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
+from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
 from robcutt_bringup.run import cli_options as cli
+from robcutt_common import stop_signals
+from robcutt_common.help_text import one_line
 from robcutt_ros.message_source import node_path, resolve_node
-from robcutt_ros.node_main import (arm_stop_deadline, dump_stacks_on_sigusr1, make_executor,
-                                   profile_folder, profiled, spin_until_shutdown)
+from robcutt_ros.node_main import (arm_stop_deadline, begin_spin, check_ros_inputs,
+                                   dump_stacks_on_sigusr1, make_executor, profile_folder,
+                                   profiled, spin_until_shutdown, stopped_before_start,
+                                   USAGE_ERRORS)
 
 SETTLE = 0.3  # [s] a waited-for node's subscriptions unchanged this long: all discovered
 
@@ -114,15 +119,20 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--wait-for-subscribers', default='', metavar='NAME,NAME',
                         help='before building the vehicle, wait for these nodes to '
                              "subscribe to the other composed nodes' topics")
-    parser.add_argument('--startup-timeout', type=float, default=30.0, metavar='S',
+    parser.add_argument('--startup-timeout', type=cli.positive_float, default=30.0, metavar='S',
                         help='longest wait for --wait-for-subscribers (default 30 s)')
     return parser
 
 
 def parse_arguments(argv: list) -> argparse.Namespace:
     parser = build_parser()
+    try:
+        check_ros_inputs(argv)
+        user = remove_ros_args(['container', *argv])[1:]
+    except Exception as exc:     # a ValueError of ours or rcl's RCLInvalidROSArgsError
+        parser.error(one_line(str(exc).split(', at ')[0]))
     # unknown flags are named before a missing NODE (argparse would say NODE first)
-    args, unknown = parser.parse_known_args(remove_ros_args(['container', *argv])[1:])
+    args, unknown = parser.parse_known_args(user)
     if unknown:
         parser.error(f'unrecognized arguments: {" ".join(unknown)}')
     if not args.nodes:
@@ -217,6 +227,8 @@ def _compose_and_spin(args, nodes: list) -> int:
         nodes.append(node)
         if hasattr(node, 'autostart'):   # managed: configure + activate, in start order
             node.autostart()
+        if stopped_before_start('container'):
+            return 0
     if DRIVER in args.nodes:
         names = [n.strip() for n in args.wait_for_subscribers.split(',') if n.strip()]
         missing = wait_for_subscribers(executor, nodes, names, args.startup_timeout)
@@ -229,20 +241,25 @@ def _compose_and_spin(args, nodes: list) -> int:
         # ends now, as a separate vehicle process would
         if _vehicle_spin(vehicle, executor):
             return 0
-    spin_until_shutdown(executor)
+    if begin_spin('container'):
+        spin_until_shutdown(executor)
     return 0
 
 
 def main(argv=None) -> int:
+    stop_signals.install()
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parse_arguments(argv)
+    if stopped_before_start('container'):
+        return 0
     try:
         profile_folder()                 # a bad $ROBCUTT_PROFILE: one line, before init
     except ValueError as exc:
         print(f'container: {exc}', file=sys.stderr)
         return 2
     dump_stacks_on_sigusr1()
-    rclpy.init(args=['container', *argv])
+    # signals stay noted through the start-up; rclpy's handlers come with the spin
+    rclpy.init(args=['container', *argv], signal_handler_options=SignalHandlerOptions.NO)
     nodes = []
     code = 0
     try:
@@ -250,8 +267,9 @@ def main(argv=None) -> int:
             code = _compose_and_spin(args, nodes)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except ValueError as exc:
-        rclpy.logging.get_logger('container').fatal(f'invalid parameters: {exc}')
+    except USAGE_ERRORS as exc:
+        rclpy.logging.get_logger('container').fatal(f'invalid parameters: '
+                                                    f'{one_line(str(exc))}')
         code = 2
     except RuntimeError:
         if rclpy.ok():

@@ -28,12 +28,14 @@ launcher writes ``DIR/bringup.prof``, each node ``DIR/<node>.prof`` (or the cont
 
 Ctrl-C / SIGTERM only set a flag that the run loop checks between two spins (the
 handler never raises inside rclpy); the nodes are stopped in order and the summary of
-the run so far is printed, marked interrupted.
+the run so far is printed, marked interrupted. A signal after the run ended (during the
+stop, the drain or the summary) exits 130/143 once they are done.
 """
 from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 import time
 
@@ -44,10 +46,11 @@ from robcutt_bringup.launch.launch_plan import (EXPECTED_PUBLISHERS, make_proces
 from robcutt_bringup.launch.lifecycle_driver import bring_up, TransitionFailed
 from robcutt_bringup.launch.run_watch import drain, plain_spin, report_foreign, RunWatch
 from robcutt_bringup.launch.supervisor import (GraphSession, Interrupted,
-                                               RECORDER_STOP_TIMEOUT, spin, STOP_GRACE,
-                                               STOP_TIMEOUT, Supervisor)
+                                               RECORDER_STOP_TIMEOUT, spin, STOP,
+                                               STOP_GRACE, STOP_TIMEOUT, Supervisor)
 from robcutt_bringup.run import cli_options as cli
 from robcutt_bringup.run.run_options import add_run_arguments
+from robcutt_common.help_text import one_line
 from robcutt_ros.node_main import profiled
 
 # The parts (launch_args, launch_plan, start_order, supervisor, run_watch, run_summary)
@@ -122,7 +125,7 @@ def main(argv=None) -> int:
     try:       # everything that can be checked before a node starts
         scenario, env = launch_args.check(args)
     except ValueError as exc:
-        print(f'bringup: {exc}', file=sys.stderr)
+        print(f'bringup: {one_line(str(exc))}', file=sys.stderr)
         return cli.EXIT_USAGE
     os.environ.update(env)
     with profiled('bringup', folder=args.profile or ''):   # '': not $ROBCUTT_PROFILE
@@ -161,9 +164,24 @@ def _launch(args, scenario, env: dict) -> int:
         summary['action'] = run['action']
     incomplete = run_summary.write_outputs(summary, log, args.json, args.trajectory)
     sys.stdout.flush()
+    late = _late_signal(run)
     session.close()
-    return run_summary.exit_code(run['outcome'], run['failed'], run['interrupted'],
-                                 incomplete, args.strict)
+    return run_summary.exit_code(run['outcome'], run['failed'], late, incomplete,
+                                 args.strict)
+
+
+def _late_signal(run: dict) -> int | None:
+    """Return the signal that interrupted the run, or one that came after it ended.
+
+    A SIGINT/SIGTERM during the stop, the drain or the summary is honoured once they are
+    done (130/143); the run's own outcome stays in the summary.
+    """
+    if run['interrupted'] is not None or STOP.signum is None:
+        return run['interrupted']
+    print(f'bringup: {signal.Signals(STOP.signum).name} after the run ended '
+          f'({run["outcome"]}), during the stop: exit {128 + STOP.signum}', file=sys.stderr,
+          flush=True)
+    return STOP.signum
 
 
 if __name__ == '__main__':

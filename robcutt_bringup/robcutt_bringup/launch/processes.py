@@ -15,16 +15,20 @@ import subprocess
 import time
 
 from ament_index_python.packages import get_package_prefix
+from robcutt_common.stop_signals import block_in_child
 
 
 def _terminate_with_parent() -> None:
     """Ask the kernel to end this process with its parent (run in the child).
 
     Get SIGTERM if the launcher dies (even by SIGKILL), so no node is left running without its
-    supervisor (Linux prctl PR_SET_PDEATHSIG).
+    supervisor (Linux prctl PR_SET_PDEATHSIG). SIGINT and SIGTERM start blocked: the node's
+    entry point unblocks them once its handler is in place (robcutt_common.stop_signals), so
+    a stop sent while its interpreter starts is held, not lost or raised inside ``site``.
     """
     libc = ctypes.CDLL('libc.so.6', use_errno=True)
     libc.prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG = 1
+    block_in_child()
 
 
 def executable_path(package: str, executable: str) -> str:

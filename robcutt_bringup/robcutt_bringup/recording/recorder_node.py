@@ -58,6 +58,7 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 from robcutt_bringup.recording import msgdef
 from robcutt_bringup.recording.bag_writer import BagWriter, DEFAULT_CHUNK_SIZE
 from robcutt_bringup.recording.sim_stamps import SimClockStamper
+from robcutt_common import stop_signals
 from robcutt_ros.node_main import command_line, dump_stacks_on_sigusr1, run_session
 
 EXCLUDED_BY_DEFAULT = ('/rosout', '/parameter_events')
@@ -365,6 +366,8 @@ def main(args=None) -> int:
             node.drain(executor)
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    if stop_signals.received() is not None:   # noted since the entry point's first line
+        stop.set()
     try:        # the session destroys the node, which closes the bag
         # no stop deadline: the bag is finished whatever the drain takes (the launcher
         # bounds it with RECORDER_STOP_TIMEOUT)

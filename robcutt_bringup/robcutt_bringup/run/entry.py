@@ -1,0 +1,26 @@
+"""The console scripts of robcutt_bringup: each takes SIGINT/SIGTERM before its imports.
+
+See :mod:`robcutt_common.stop_signals`: an executable's first line installs the
+handler, then imports its module and runs its ``main``.
+"""
+from robcutt_common.stop_signals import CLI, entry_point, NODE
+
+simulate = entry_point('robcutt_bringup.simulate', 'simulate', CLI)
+bringup = entry_point('robcutt_bringup.launch.launcher', 'bringup', CLI)
+container = entry_point('robcutt_bringup.launch.compose', 'container', NODE)
+recorder = entry_point('robcutt_bringup.recording.recorder_node', 'recorder', NODE)
+report = entry_point('robcutt_bringup.report.cli', 'report', CLI)
+bench_latency = entry_point('robcutt_bringup.bench.latency', 'bench_latency', CLI)
+bench_resources = entry_point('robcutt_bringup.bench.resources', 'bench_resources', CLI)
+bench_lockstep_speed = entry_point('robcutt_bringup.bench.lockstep_speed',
+                                   'bench_lockstep_speed', CLI)
+bench_inprocess_speed = entry_point('robcutt_bringup.bench.inprocess_speed',
+                                    'bench_inprocess_speed', CLI)
+bench_adrc_vs_pid = entry_point('robcutt_bringup.bench.adrc_vs_pid', 'bench_adrc_vs_pid', CLI)
+bench_guidance_modes = entry_point('robcutt_bringup.bench.guidance_modes',
+                                   'bench_guidance_modes', CLI)
+bench_fin_activity = entry_point('robcutt_bringup.bench.fin_activity', 'bench_fin_activity', CLI)
+sweep = entry_point('robcutt_bringup.bench.sweep', 'sweep', CLI)
+stability = entry_point('robcutt_bringup.analysis.stability', 'stability', CLI)
+calibrate = entry_point('robcutt_bringup.analysis.calibrate', 'calibrate', CLI)
+bench_tune_pid = entry_point('robcutt_bringup.bench.tune_pid', 'bench_tune_pid', CLI)
