@@ -6,7 +6,8 @@ a level, a message and the key values of one ``diagnostic_msgs/DiagnosticStatus`
 
 * ERROR: stale input (older than the node's stale timeout) on a node that acts on it,
   the node in its safe mode while active, or a second node publishing on an input that
-  must have one publisher (``topics.SINGLE_PUBLISHER``);
+  must have one publisher (``topics.SINGLE_PUBLISHER``; on a guarded input its messages
+  are dropped, and the status says so);
 * WARN: not active (a managed node that computes nothing); active but no input yet;
   stale input on a node that only watches it; a saturation fraction of more than
   ``SATURATION_WARN`` over the last ``SATURATION_WINDOW``; the mission on hold;
@@ -65,6 +66,10 @@ class Health:
     hold: bool = False                  # the mission is on hold (fins safe by request)
     # input topic -> the nodes publishing it, where more than one does (they should not)
     extra_publishers: dict = dataclasses.field(default_factory=dict)
+    # guarded input topic -> the other nodes publishing there now, whose messages the
+    # node drops (robcutt_ros.message_source.PublisherGuard), and what it dropped so far
+    foreign_publishers: dict = dataclasses.field(default_factory=dict)
+    foreign_dropped: dict = dataclasses.field(default_factory=dict)   # topic -> {node: n}
     values: dict = dataclasses.field(default_factory=dict)   # the node's own key values
 
 
@@ -85,6 +90,8 @@ def status(h: Health) -> tuple:
                        f'{h.saturation:.3f}'))
     values += [(f'publishers on {topic}', ', '.join(nodes))
                for topic, nodes in sorted(h.extra_publishers.items())]
+    values += [(f'dropped on {topic}', ', '.join(f'{p}: {n}' for p, n in sorted(by.items())))
+               for topic, by in sorted(h.foreign_dropped.items())]
     values += [(k, _text(v)) for k, v in h.values.items()]
 
     stale = (h.stale_timeout is not None and h.input_age is not None
@@ -95,10 +102,12 @@ def status(h: Health) -> tuple:
         return ERROR, name, f'stale input ({h.input_age:.2f} s old): safe output', values
     if h.safe and not h.hold:
         return ERROR, name, f'safe mode: {h.safe_reason or "safe output"}', values
-    if h.extra_publishers:
+    if h.extra_publishers or h.foreign_publishers:
         return ERROR, name, '; '.join(
-            f'second publisher on {topic}: {", ".join(nodes)}'
-            for topic, nodes in sorted(h.extra_publishers.items())), values
+            [f'second publisher on {topic}: {", ".join(nodes)}'
+             for topic, nodes in sorted(h.extra_publishers.items())]
+            + [f'{", ".join(nodes)} on {topic}: its messages are dropped'
+               for topic, nodes in sorted(h.foreign_publishers.items())]), values
     if stale:
         return WARN, name, f'stale input ({h.input_age:.2f} s old)', values
     if h.stale_timeout is not None and h.input_age is None:

@@ -32,11 +32,57 @@ DEPTH_STATE = 'depth/state'
 WRENCH = 'wrench'                      # geometry_msgs/WrenchStamped, combined tau demand
 FIN_COMMAND = 'fin_command'            # robcutt_msgs/FinCommand
 
+# Every topic name above (for the namespace check: each must stay a valid ROS name).
+ALL = (POSE, ODOMETRY, GROUND_TRUTH, APPLIED_WRENCH, GOAL, HELICAL_PATH, PATH, PATH_STATUS,
+       FOLLOW_HELIX, MISSION_ACTIVE, SETPOINT, MARKERS_PATH, MARKERS_STATE, SURGE_EFFORT,
+       HEADING_EFFORT, DEPTH_EFFORT, SURGE_STATE, HEADING_STATE, DEPTH_STATE, WRENCH,
+       FIN_COMMAND)
+
+# The one node that publishes each topic of the control chain (in the run's namespace).
+# A subscriber of one of them takes its messages from that node only, by the publisher
+# GID of each message (robcutt_ros.message_source.PublisherGuard): a message of any other
+# publisher is dropped and the publisher named, as the launcher's monitor does for the
+# topics it watches. ``node.input_publishers`` names other nodes (a real tracker).
+PUBLISHERS = {
+    POSE: 'vehicle', ODOMETRY: 'vehicle', GROUND_TRUTH: 'vehicle', APPLIED_WRENCH: 'vehicle',
+    SETPOINT: 'guidance', SURGE_EFFORT: 'surge_controller',
+    HEADING_EFFORT: 'heading_controller', DEPTH_EFFORT: 'depth_controller',
+    WRENCH: 'fin_allocation', FIN_COMMAND: 'fin_allocation',
+}
+
 # Inputs that must have exactly one publisher (the tracker; each controller; the
 # combiner of the efforts): a node subscribed to one of them reports a second publishing
 # node as an ERROR on /diagnostics and in its log (fin_command has its own guard in the
 # fin driver: commands from the allocation only).
 SINGLE_PUBLISHER = (POSE, ODOMETRY, SURGE_EFFORT, HEADING_EFFORT, DEPTH_EFFORT, WRENCH)
+
+# The inputs a node takes only from their publisher of PUBLISHERS (the control chain's);
+# fin_command too, in the fin driver, whose own ``node.fin_command_publishers`` names them.
+GUARDED = (POSE, ODOMETRY, SETPOINT, SURGE_EFFORT, HEADING_EFFORT, DEPTH_EFFORT, WRENCH)
+ANY = '*'      # in node.input_publishers: any publisher (no check)
+
+
+def input_publishers(spec: str) -> dict:
+    """Parse ``node.input_publishers``: ``TOPIC=NODE[+NODE...]`` entries, comma-separated.
+
+    Returns topic -> tuple of node names (relative to the node's namespace, or /ns/name;
+    ``('*',)``: any publisher), over :data:`PUBLISHERS` for the topics not named. A TOPIC
+    ``*`` sets every guarded input. Raises ValueError naming a bad entry.
+    """
+    out = {topic: (PUBLISHERS[topic],) for topic in GUARDED}
+    for entry in (e.strip() for e in str(spec).split(',')):
+        if not entry:
+            continue
+        topic, sep, nodes = entry.partition('=')
+        topic = topic.strip()
+        names = tuple(n.strip() for n in nodes.split('+') if n.strip())
+        if not sep or not names or (topic not in GUARDED and topic != ANY):
+            raise ValueError(f'node.input_publishers: {entry[:80]!r}: expected TOPIC=NODE'
+                             f'[+NODE...] with TOPIC one of {list(GUARDED) + [ANY]}')
+        for topic_name in (GUARDED if topic == ANY else (topic,)):
+            out[topic_name] = names
+    return out
+
 
 # Frame ids. Both frames are z-down, so REP-103/REP-105 ask for the _ned / _frd suffixes:
 # the earth frame is x north-ish (any fixed horizontal axis), y 90 deg clockwise of x seen

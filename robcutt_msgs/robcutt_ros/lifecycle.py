@@ -46,14 +46,17 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.exceptions import ParameterException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 
 from robcutt_common import diagnostics, topics
 from robcutt_common.conversions import ns_to_stamp, stamp_to_ns
 from robcutt_ros import time_source
+from robcutt_ros.message_source import PublisherGuard
 
 AUTOSTART = 'autostart'
+INPUT_PUBLISHERS = 'node.input_publishers'
 RCLError = _rclpy.RCLError
 
 
@@ -98,6 +101,8 @@ class ManagedNode(LifecycleNode):
             self._on_change_state = service.callback
             service.callback = self._change_state_or_refuse
         self._single_source: set = set()        # resolved input topics of SINGLE_PUBLISHER
+        self.input_guards: list = []             # PublisherGuard of each guarded input
+        self.input_publishers = self._declare_input_publishers()
         self._extra_reported: dict = {}          # topic -> the publishers last logged
         self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_timer(diagnostics.PERIOD, self.publish_diagnostics,
@@ -116,6 +121,16 @@ class ManagedNode(LifecycleNode):
             override = getattr(self, '_parameter_overrides', {}).get(time_source.PARAMETER)
             value = None if override is None else override.value
         return time_source.check_time_source(value)
+
+    def _declare_input_publishers(self) -> dict:
+        """Declare ``node.input_publishers``; topic -> allowed nodes (ValueError: exit 2)."""
+        value = self.declare_parameter(INPUT_PUBLISHERS, '', ParameterDescriptor(
+            description='TOPIC=NODE[+NODE...], comma-separated: the nodes whose messages '
+            'a guarded input (' + ', '.join(topics.GUARDED) + ') takes, instead of the '
+            "graph's (robcutt_common.topics.PUBLISHERS); NODE relative to this namespace or "
+            "/ns/name, * = any publisher; TOPIC * = every guarded input; '' = the graph's",
+            read_only=True)).value
+        return topics.input_publishers(value)
 
     # -- time ------------------------------------------------------------------------------
     def now_ns(self) -> int:
@@ -201,6 +216,12 @@ class ManagedNode(LifecycleNode):
         if h.state in ('inactive', 'active'):
             self.health(h)
             h.extra_publishers = self.extra_publishers()
+            for guard in self.input_guards:
+                guard.check_graph()
+                if guard.foreign():
+                    h.foreign_publishers[guard.topic] = sorted(guard.foreign())
+                if guard.dropped:
+                    h.foreign_dropped[guard.topic] = dict(guard.dropped)
             if self.TIME_FROM_STAMPS:
                 h.values['time source'] = self.time_source
         else:       # nothing made, nothing commanded
@@ -271,6 +292,9 @@ class ManagedNode(LifecycleNode):
         """
         if topic in topics.SINGLE_PUBLISHER and hasattr(self, '_single_source'):
             self._single_source.add(self.resolve_topic_name(topic))
+        if topic in topics.GUARDED and hasattr(self, 'input_guards'):
+            return self._guarded_subscription(msg_type, topic, callback, qos_profile,
+                                              while_inactive, **kwargs)
         if getattr(self, '_recording', None) is None or while_inactive:
             sub = super().create_subscription(msg_type, topic, callback, qos_profile,
                                               **kwargs)
@@ -283,6 +307,31 @@ class ManagedNode(LifecycleNode):
         sub = super().create_subscription(msg_type, topic, gated, qos_profile, **kwargs)
         self.track(lambda: self.destroy_subscription(sub))
         return sub
+
+    def _guarded_subscription(self, msg_type, topic, callback, qos_profile,
+                              while_inactive: bool, callback_group=None):
+        """Subscribe ``topic`` through a :class:`PublisherGuard` of its allowed nodes."""
+        gate = getattr(self, '_recording', None) is not None and not while_inactive
+
+        def gated(msg):
+            if self.active or not gate:
+                callback(msg)
+        guard = PublisherGuard(self, msg_type, topic, qos_profile,
+                               self.input_publishers[topic], gated,
+                               callback_group=callback_group)
+        self.input_guards.append(guard)
+
+        def destroy() -> None:
+            if guard in self.input_guards:
+                self.input_guards.remove(guard)
+            guard.destroy()
+        self.track(destroy)
+        return guard
+
+    def destroy_node(self):
+        for guard in list(getattr(self, 'input_guards', ())):
+            guard.destroy()
+        return super().destroy_node()
 
     def create_timer(self, timer_period_sec, callback, *args, **kwargs):
         if getattr(self, '_recording', None) is None:
@@ -304,8 +353,8 @@ class ManagedNode(LifecycleNode):
         self._recording = []
         try:
             self.configure()
-        except ValueError as exc:
-            self.configure_error = str(exc)
+        except (ValueError, ParameterException) as exc:
+            self.configure_error = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
             self.get_logger().error(f'configure failed: invalid parameters: {exc}')
             self._teardown.extend(self._recording)
             self._recording = None
@@ -362,6 +411,8 @@ class ManagedNode(LifecycleNode):
             return
         self.configure_error = None
         self.trigger_configure()
-        if self._state_machine.current_state[1] != 'inactive':
-            raise ValueError(self.configure_error or 'configure failed')
+        state = self._state_machine.current_state[1]
+        if state != 'inactive':
+            raise ValueError(self.configure_error or f'configure failed (state {state}; see '
+                             'the log above)')
         self.trigger_activate()

@@ -7,8 +7,10 @@ GID, although rmw takes it with every message (``rmw_message_info_t.publisher_gi
 calls ``callback(msg, source)`` with a :class:`Source`: the publisher's GID and its
 sequence number. :class:`PublisherDirectory` maps a GID to the node that owns that
 publisher (from ``get_publishers_info_by_topic``, whose ``endpoint_gid`` is the same
-16 bytes with rmw_fastrtps), so a consumer can accept a command from the expected node
-only.
+16 bytes with rmw_fastrtps), so a consumer can accept a message from the expected node
+only: :class:`PublisherGuard`, the input guard of the fin driver and of every managed
+node's control-chain input (``robcutt_common.topics.GUARDED``); what it can and cannot
+stop without DDS security is in ``doc/security.md``.
 
 The subscription is an rclpy ``Waitable``: the executor waits on it as on any
 subscription (checked with the ``SingleThreadedExecutor`` and rclpy's ``EventsExecutor``).
@@ -22,6 +24,7 @@ import math
 import time
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
 from rclpy.type_support import check_is_valid_msg_type
@@ -200,13 +203,16 @@ class PublisherDirectory:
         self._refreshed = time.monotonic()
         return self._owners
 
+    def due(self) -> bool:
+        """Return True once ``min_refresh`` s passed since the last graph query."""
+        return time.monotonic() - self._refreshed >= self._min_refresh
+
     def owner(self, gid: bytes) -> tuple | None:
         """(namespace, name) of the node publishing with ``gid``.
 
         None while the graph does not name it.
         """
-        if not _named(self._owners.get(gid)) and \
-                time.monotonic() - self._refreshed >= self._min_refresh:
+        if not _named(self._owners.get(gid)) and self.due():
             self.refresh()
         owner = self._owners.get(gid)
         return owner if _named(owner) else None
@@ -225,6 +231,7 @@ def node_path(owner: tuple | None) -> str:
 
 
 FOREIGN_POLICIES = ('safe', 'ignore')
+ANY_PUBLISHER = '*'       # an allowed-publisher entry: any publisher (no check)
 
 
 def resolve_node(name: str, namespace: str) -> str:
@@ -234,30 +241,60 @@ def resolve_node(name: str, namespace: str) -> str:
     return f'{namespace.rstrip("/")}/{name}'
 
 
+def identity_available() -> bool:
+    """Return True if messages can be taken with their publisher's GID (rcl via ctypes)."""
+    try:
+        _libs()
+    except (OSError, AttributeError):
+        return False
+    return True
+
+
 class PublisherGuard:
-    """Take a topic's messages from the named nodes only (an input of an actuator).
+    """Take a topic's messages from the named nodes only (an input of the control chain).
 
     Every message's publisher GID is looked up in the graph. A message from an allowed
     node goes to ``callback(msg)``; any other is dropped, counted per publisher
     (``dropped``) and logged (an ERROR the first time, then a throttled count). A
     publisher whose node the graph cannot name yet (its node's discovery info is late)
-    is re-checked for ``pending_timeout`` s before its newest message is dropped.
+    is re-checked for ``pending_timeout`` s (at its next message, at ``check_pending``)
+    before its newest message is dropped: a message nobody can vouch for is not used.
 
     ``foreign_present`` says a publisher of another node is on the topic; the owner
     decides what that means for the actuator. It is set, with an ERROR naming that node
     the first time, as soon as a message from it is dropped: that message is the proof,
     so it does not wait for the graph. ``check_graph()`` (called periodically) sets it
     from the graph: an ERROR when a publisher of another node appears, a WARNING when it
-    is gone, and ``foreign_present`` while one is listed. ``allowed`` empty: no check.
+    is gone, and ``foreign_present`` while one is listed. ``allowed`` empty or holding
+    ``'*'``: no check.
+
+    Without the publisher's identity (``identity`` false: rcl's take cannot be reached
+    through ctypes), it fails safe: a plain subscription whose messages are used only
+    while the graph shows no publisher but the allowed ones; while another is there
+    every message is dropped (counted as ``'<unidentified>'``), so the input goes stale.
     """
 
+    UNIDENTIFIED = '<unidentified>'
+
     def __init__(self, node, msg_type, topic: str, qos_profile, allowed, callback,
-                 pending_timeout: float = 1.0):
+                 pending_timeout: float = 1.0, identity: bool | None = None,
+                 callback_group=None):
         self._node, self._callback = node, callback
-        self.allowed = {resolve_node(n, node.get_namespace()) for n in allowed}
-        self.subscription = SourcedSubscription(node, msg_type, topic, qos_profile,
-                                                self._on_message)
-        self.topic = self.subscription.topic_name
+        names = [n for n in allowed if n]
+        self.checked = bool(names) and ANY_PUBLISHER not in names
+        self.allowed = {resolve_node(n, node.get_namespace()) for n in names
+                        if n != ANY_PUBLISHER}
+        self.identity = identity_available() if identity is None else identity
+        if self.identity:
+            self.subscription = SourcedSubscription(node, msg_type, topic, qos_profile,
+                                                    self._on_message, callback_group)
+        else:
+            # rclpy's own subscription (not a managed node's, which would guard it again)
+            self.subscription = Node.create_subscription(
+                node, msg_type, topic, self._on_unidentified, qos_profile,
+                callback_group=callback_group)
+        self.topic = (self.subscription.topic_name if self.identity
+                      else node.resolve_topic_name(topic))
         self.directory = PublisherDirectory(node, self.topic)
         self.pending_timeout = pending_timeout
         self.dropped: dict = {}           # '/ns/node' -> messages dropped from it
@@ -265,24 +302,56 @@ class PublisherGuard:
         self._reported: set = set()       # foreign publishers already logged
         self._pending: dict = {}          # gid -> (msg, monotonic arrival)
 
+    def destroy(self) -> None:
+        """Destroy the subscription (once; later calls do nothing)."""
+        subscription, self.subscription = self.subscription, None
+        if subscription is None:
+            return
+        if self.identity:
+            subscription.destroy()
+        else:
+            self._node.destroy_subscription(subscription)
+
+    def foreign(self) -> set:
+        """Return the publishers of other nodes seen now (graph) or that sent (messages)."""
+        return set(self._reported)
+
     def _owner_path(self, gid: bytes) -> str | None:
         owner = self.directory.owner(gid)
         return None if owner is None else node_path(owner)
 
     def _on_message(self, msg, source: Source) -> None:
-        if not self.allowed:
+        if not self.checked:
             self._callback(msg)
             return
+        if self._pending:
+            self.check_pending()
         path = self._owner_path(source.gid)
         if path is None:
             self._pending[source.gid] = (msg, time.monotonic())
             return
         self._decide(msg, path)
 
+    def _on_unidentified(self, msg) -> None:
+        """Fail safe: use a message only while the graph lists allowed publishers only."""
+        if not self.checked:
+            self._callback(msg)
+            return
+        if self.directory.due():
+            self._report(self._graph_foreign())
+        if self.foreign_present:
+            self._count(self.UNIDENTIFIED)
+            return
+        self._callback(msg)
+
     def _decide(self, msg, path: str) -> None:
         if path in self.allowed:
             self._callback(msg)
             return
+        self._count(path)
+        self._report(self._reported | {path})     # it sent: it is there, now
+
+    def _count(self, path: str) -> None:
         count = self.dropped.get(path, 0) + 1
         self.dropped[path] = count
         log = self._node.get_logger()
@@ -291,7 +360,6 @@ class PublisherGuard:
         else:
             log.warning(f'{self.topic}: dropped {count} messages from {path}',
                         throttle_duration_sec=5.0)
-        self._report(self._reported | {path})     # it sent: it is there, now
 
     def check_pending(self) -> None:
         """Decide the messages whose publisher could not be named on arrival."""
@@ -306,10 +374,16 @@ class PublisherGuard:
     def check_graph(self) -> None:
         """Log a publisher of another node on the topic; keep ``foreign_present``."""
         self.check_pending()
-        if not self.allowed:
+        if not self.checked:
             return
-        self._report({node_path(owner) for owner in self.directory.publishers().values()
-                      } - self.allowed)
+        self._report(self._graph_foreign())
+
+    def _graph_foreign(self) -> set:
+        """Return the publishers of other nodes in the graph (unnamed too, without identity)."""
+        if self.identity:
+            return {node_path(o) for o in self.directory.publishers().values()} - self.allowed
+        return {node_path(o if _named(o) else None)
+                for o in self.directory.refresh().values()} - self.allowed
 
     def _report(self, foreign: set) -> None:
         """Make ``foreign`` the foreign publishers now; log who came and who went."""

@@ -123,6 +123,7 @@
       stop_at_target: false # lockstep: the step whose setpoint says target_reached is the last; hold
       time_limit: 0.0       # [s] lockstep: the state at this sim time is the last; hold (0: none)
       fin_command_publishers: fin_allocation  # nodes whose fin_command is applied ("" = any)
-      on_foreign_publisher: safe  # another node publishes fin_command: safe (safe command) or ignore
+      on_foreign_publisher: ignore  # another node publishes fin_command: ignore (drop its commands by
+                                    # publisher GID, follow fin_allocation) or safe (safe command)
       wait_for_subscribers: ""  # nodes (e.g. recorder) to subscribe to every output before step 0
       applied_wrench_decimation: 1  # [steps] applied_wrench every n-th step, only while subscribed

@@ -4,6 +4,7 @@ A dropped foreign command makes its publisher present at once (it does not wait 
 next graph check), and the vehicle runs the graph check from its own steps, so neither
 depends on how an executor schedules its timers.
 """
+import dataclasses
 import time
 
 from rclpy.parameter import Parameter
@@ -70,14 +71,65 @@ def test_the_vehicle_checks_the_graph_before_its_steps_with_no_executor(context)
         gaps = [b - a for a, b in zip(checks, checks[1:])]
         assert all(g >= GRAPH_CHECK_PERIOD for g in gaps), gaps
         assert steps > 3 * len(checks)          # many steps between two checks
-        # a fresh, finite command drives the fins, unless a foreign publisher is there
-        for foreign in (False, True):
+        # a fresh, finite command drives the fins, a foreign publisher there or not (its
+        # commands are dropped by GID); on_foreign_publisher = safe makes them safe instead
+        assert vehicle.settings.on_foreign_publisher == 'ignore'
+        for policy, foreign in (('ignore', False), ('ignore', True), ('safe', False),
+                                ('safe', True)):
+            vehicle.settings = dataclasses.replace(vehicle.settings,
+                                                   on_foreign_publisher=policy)
             cmd = FinCommand()
             cmd.header.stamp.sec, cmd.header.stamp.nanosec = ns_to_stamp(vehicle.stamp_ns())
             cmd.freq_left, cmd.freq_right, cmd.amplitude, cmd.phase = 1.2, 1.0, 0.5, 0.7
             vehicle._on_fin_command(cmd)
             vehicle.fin_guard.foreign_present = foreign
             vehicle.advance()
-            assert vehicle.fins_safe is foreign
+            assert vehicle.fins_safe is (foreign and policy == 'safe'), (policy, foreign)
     finally:
         vehicle.destroy_node()
+
+
+def test_without_the_publishers_identity_the_guard_fails_safe(context):
+    """No GID (rcl's take out of reach): a message is used only while the graph lists the
+    allowed publisher alone; while another one (or one the graph cannot name) is there,
+    every message is dropped, so the input goes stale and its consumer safe."""
+    import rclpy
+    node = rclpy.create_node('guard_without_identity', context=context)
+    try:
+        taken = []
+        guard = PublisherGuard(node, FinCommand, topics.FIN_COMMAND, qos.CONTROL,
+                               ['/fin_allocation'], taken.append, identity=False)
+        assert not guard.identity
+        graph = {ALLOWED: ('/', 'fin_allocation')}
+        guard.directory.refresh = lambda: dict(graph)
+        guard._on_unidentified(FinCommand())
+        assert len(taken) == 1 and not guard.foreign_present
+        graph[INTRUDER] = ('/', 'intruder')
+        guard._on_unidentified(FinCommand())
+        guard._on_unidentified(FinCommand())
+        assert len(taken) == 1 and guard.foreign_present
+        assert guard.dropped == {PublisherGuard.UNIDENTIFIED: 2}
+        graph[INTRUDER] = ('/', '_NODE_NAME_UNKNOWN_')      # not named: not trusted either
+        guard._on_unidentified(FinCommand())
+        assert len(taken) == 1 and guard.foreign() == {'<unknown publisher>'}
+        del graph[INTRUDER]
+        guard._on_unidentified(FinCommand())
+        assert len(taken) == 2 and not guard.foreign_present
+        guard.destroy()
+        guard.destroy()                                     # once only
+    finally:
+        node.destroy_node()
+
+
+def test_an_allowed_star_takes_every_publisher(context):
+    import rclpy
+    node = rclpy.create_node('guard_any', context=context)
+    try:
+        taken = []
+        guard = PublisherGuard(node, FinCommand, topics.FIN_COMMAND, qos.CONTROL, ['*'],
+                               taken.append)
+        guard._on_message(FinCommand(), Source(INTRUDER, 1, 0))
+        assert len(taken) == 1 and not guard.dropped and not guard.checked
+        guard.destroy()
+    finally:
+        node.destroy_node()

@@ -70,9 +70,19 @@ def call_service(probe, proc, srv_type, name: str, request, timeout: float = 30.
         assert time.monotonic() < deadline, f'{name}: no answer within {timeout} s'
 
 
+PROBE = '/test_probe'     # the name of the ``probe`` fixture's node (tests/graph/conftest.py)
+
+
 def start_node(package: str, executable: str, namespace: str, params: dict, tmp_path,
-               name: str | None = None) -> subprocess.Popen:
-    """Start one node process from <prefix>/lib/<pkg>/<exe> with a parameter file."""
+               name: str | None = None, inputs_from: str | None = PROBE) -> subprocess.Popen:
+    """Start one node process from <prefix>/lib/<pkg>/<exe> with a parameter file.
+
+    ``inputs_from``: the node (the test's probe) whose messages every guarded input takes
+    (``node.input_publishers``, robcutt_common.topics.GUARDED); None: the graph's own
+    publishers (a whole graph)."""
+    if inputs_from is not None:
+        params = dict(params, node=dict(params.get('node', {}),
+                                        input_publishers=f'*={inputs_from}'))
     path = tmp_path / f'{executable}.params.yaml'
     path.write_text(yaml.safe_dump({'/**': {'ros__parameters': params}}))
     log = open(tmp_path / f'{executable}.log', 'w')
@@ -237,5 +247,5 @@ def start_realtime_graph(namespace: str, tmp_path, scenario: str = 'paper_n1',
         if name == 'path_generator':
             params['mission'] = {'landing_threshold': sc.metrics.landing_threshold,
                                  'landing_dwell': sc.metrics.landing_dwell}
-        procs[name] = start_node(package, name, namespace, params, tmp_path)
+        procs[name] = start_node(package, name, namespace, params, tmp_path, inputs_from=None)
     return procs

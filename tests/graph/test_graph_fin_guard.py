@@ -1,15 +1,16 @@
 """Who may drive the fins: only the allocation node's FinCommand reaches the fins.
 
 1. An intruder process publishes FinCommand (2 Hz left, -2 Hz right, stamped with the
-   current sim time) at 60 Hz through a lockstep run with ``on_foreign_publisher =
-   ignore``: the trajectory and the applied fin commands equal the in-process run's,
+   current sim time) at 60 Hz through a lockstep run (the default ``on_foreign_publisher
+   = ignore``): the trajectory and the applied fin commands equal the in-process run's,
    the vehicle's log names the intruder, the summary counts its dropped commands. It
    also holds silent publishers on ``pose`` and ``surge/effort``, topics the launcher's
    monitor does not subscribe to: the launcher names them from the graph.
-2. The default ``safe``, with either executor (``ROBCUTT_EXECUTOR``): once an intruder
-   appears, the vehicle applies the safe command (the poses are those of the plant
-   stepped with the safe command from one step on) from its first dropped command on,
-   and says so.
+2. The default ``ignore``, with either executor (``ROBCUTT_EXECUTOR``): a second
+   publisher sending hostile commands changes nothing (the poses are the cruise run's);
+   with ``on_foreign_publisher: safe`` the vehicle applies the safe command (the poses
+   are those of the plant stepped with the safe command from one step on) from its first
+   dropped command on, and says so.
 3. The launcher's discovery flags: --across-hosts needs --peer or --whole-subnet.
 """
 import json
@@ -98,7 +99,6 @@ def test_an_intruder_on_fin_command_changes_nothing_and_is_named_and_counted(tmp
             [executable_path('robcutt_bringup', 'bringup'), '--scenario', 'paper_n1',
              '--clock', 'lockstep', '--json', '--quiet', '--time-limit', limit,
              *launcher_domain(),
-             '--set', 'vehicle.node.on_foreign_publisher=ignore',
              '--trajectory', str(tmp_path / 'graph.csv'), '--run-dir', str(tmp_path / 'run')],
             capture_output=True, text=True, timeout=500)
     finally:
@@ -153,21 +153,17 @@ def _replay(switch: int, steps: int) -> dict:
     return out
 
 
-@pytest.mark.timeout(300)
-@pytest.mark.parametrize('executor', ['single', 'events'])
-def test_by_default_a_foreign_publisher_makes_the_fins_safe(probe, tmp_path, monkeypatch,
-                                                            executor):
-    """The vehicle alone in lockstep (on each executor), answered by the probe (its
-    allowed publisher); a second node starts publishing FinCommand at step 20. The plant
-    is stepped with the safe command from one step on, never with the intruder's, and
-    the vehicle names the intruder as soon as it dropped its first command, not at its
-    next graph check. The run goes on until the switch shows in the poses (a deadline,
-    not a step count), so the test does not race the end of the run."""
-    monkeypatch.setenv('ROBCUTT_EXECUTOR', executor)       # the node inherits it
+def _lockstep_with_intruder(probe, tmp_path, settings: dict, done) -> tuple:
+    """The vehicle alone in lockstep, answered by the probe (its allowed publisher) with
+    CRUISE; a second node answers every pose with HOSTILE from step 20 on. Runs until
+    ``done(poses, diverged)`` (a deadline, not a step count, so the test does not race
+    the end of the run). Returns (stamp -> pose message, the step of the first pose that
+    is not the cruise run's (or None), the vehicle's log, its exit code)."""
     ns = unique_namespace('guard')
     proc = start_node('robcutt_sim', 'vehicle', ns,
                       {'node': {'clock_mode': 'lockstep', 'seed': 4, 'max_steps': MAX_STEPS,
-                                'fin_command_publishers': '/test_probe'}}, tmp_path)
+                                'fin_command_publishers': '/test_probe', **settings}},
+                      tmp_path)
     node = probe.node
     intruder_node = rclpy.create_node('intruder', context=probe.context)
     probe.executor.add_node(intruder_node)
@@ -197,29 +193,59 @@ def test_by_default_a_foreign_publisher_makes_the_fins_safe(probe, tmp_path, mon
             pub.publish(cmd)
     node.create_subscription(PoseStamped, f'/{ns}/{topics.POSE}', on_pose, qos.CONTROL)
     node.create_subscription(Clock, '/clock', lambda m: None, qos.CLOCK)
-
-    def safe_long_enough() -> bool:
-        return bool(diverged) and len(poses) >= diverged[0] + SAFE_STEPS
     try:
-        assert probe.spin_until(lambda: safe_long_enough() or proc.poll() is not None, 180)
-        assert safe_long_enough(), f'the fins never went safe ({len(poses)} poses)'
+        assert probe.spin_until(lambda: done(poses, diverged) or proc.poll() is not None,
+                                180)
+        assert done(poses, diverged), f'not done after {len(poses)} poses ({diverged})'
     finally:
         code = stop(proc)
-    assert code == 0
-    log = (tmp_path / 'vehicle.log').read_text()
-    assert f'second publisher on /{ns}/fin_command: /intruder' in log
-    assert 'applying the safe command (node.on_foreign_publisher = safe)' in log
+    return poses, (diverged or [None])[0], (tmp_path / 'vehicle.log').read_text(), code, ns
+
+
+def _dropped(log: str) -> int:
     dropped = re.search(r"dropped fin commands from foreign publishers: \{'/intruder': "
                         r"(\d+)\}", log)
     assert dropped, log[-2000:]
-    dropped = int(dropped.group(1))
+    return int(dropped.group(1))
+
+
+@pytest.mark.timeout(300)
+@pytest.mark.parametrize('executor', ['single', 'events'])
+def test_by_default_the_fins_follow_the_allocation_and_drop_the_intruder(
+        probe, tmp_path, monkeypatch, executor):
+    """Issue 22, defect 2: a publisher that merely exists (or sends) no longer holds the
+    vehicle safe. With the publishers' GIDs known, the fin driver follows its allowed
+    publisher and drops the intruder's commands: every pose, 80 steps past the intruder's
+    arrival, is the cruise run's to the last bit, and the intruder is named and counted."""
+    monkeypatch.setenv('ROBCUTT_EXECUTOR', executor)       # the node inherits it
+    poses, diverged, log, code, ns = _lockstep_with_intruder(
+        probe, tmp_path, {}, lambda poses, diverged: len(poses) >= 100 or diverged)
+    assert code == 0
+    assert diverged is None, f'the plant left the cruise run at step {diverged}'
+    assert f'second publisher on /{ns}/fin_command: /intruder' in log
+    assert 'applying the safe command' not in log
+    assert _dropped(log) >= 1
+
+
+@pytest.mark.timeout(300)
+def test_with_on_foreign_publisher_safe_a_foreign_publisher_makes_the_fins_safe(
+        probe, tmp_path):
+    """``on_foreign_publisher: safe``: once an intruder appears, the plant is stepped with
+    the safe command from one step on, never with the intruder's, and the vehicle names
+    the intruder as soon as it dropped its first command, not at its next graph check."""
+    poses, first, log, code, ns = _lockstep_with_intruder(
+        probe, tmp_path, {'on_foreign_publisher': 'safe'},
+        lambda poses, diverged: bool(diverged) and len(poses) >= diverged[0] + SAFE_STEPS)
+    assert code == 0
+    assert f'second publisher on /{ns}/fin_command: /intruder' in log
+    assert 'applying the safe command (node.on_foreign_publisher = safe)' in log
+    dropped = _dropped(log)
 
     got = {s: (p.pose.position.x, p.pose.position.y, p.pose.position.z)
            for s, p in poses.items()}
     last = round(max(got) / 50_000_000)
     assert sorted(got) == sorted(_replay(last + 1, last + 1))
     # the tracking latency (75 ms) shows a change of command two or three poses later
-    first = diverged[0]
     switch = [j for j in range(max(20, first - 4), first) if _replay(j, last + 1) == got]
     assert switch, 'not the safe command from one step on'   # never the intruder's
     # The first dropped command proves the intruder is there: the vehicle names it at

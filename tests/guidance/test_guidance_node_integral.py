@@ -46,7 +46,8 @@ def poses(n=80):
 
 def test_guidance_node_integral_mode_equals_the_pure_module(probe, tmp_path):
     ns = unique_namespace('guidance_integral')
-    proc = start_node('robcutt_guidance', 'guidance', ns, {'mode': 'integral'}, tmp_path)
+    proc = start_node('robcutt_guidance', 'guidance', ns, {'mode': 'integral'}, tmp_path,
+                      inputs_from='/test_probe_integral')
     seq = poses()
     try:
         got, pose_pub = guidance_io(probe, ns, HELIX)

@@ -27,15 +27,9 @@ from robcutt_guidance.mission import LandingRule
 from robcutt_ros import time_source
 import yaml
 
-# topic -> the one node that publishes it; another publisher is an ERROR (the vehicle's
-# fin driver itself drops fin commands from any other node, see vehicle_node)
-EXPECTED_PUBLISHERS = {
-    topics.POSE: 'vehicle', topics.ODOMETRY: 'vehicle', topics.GROUND_TRUTH: 'vehicle',
-    topics.APPLIED_WRENCH: 'vehicle', topics.SETPOINT: 'guidance',
-    topics.SURGE_EFFORT: 'surge_controller', topics.HEADING_EFFORT: 'heading_controller',
-    topics.DEPTH_EFFORT: 'depth_controller', topics.WRENCH: 'fin_allocation',
-    topics.FIN_COMMAND: 'fin_allocation',
-}
+# topic -> the one node that publishes it; another publisher is an ERROR (the nodes that
+# take these topics drop its messages themselves: robcutt_common.topics.PUBLISHERS)
+EXPECTED_PUBLISHERS = dict(topics.PUBLISHERS)
 
 
 def _dump_params(path: str, params: dict) -> str:

@@ -30,8 +30,11 @@ from any other publisher is dropped, counted and logged; a second publisher on t
 topic (known from its first dropped command, or from the graph, which the node checks
 before each step once a period of wall time ``GRAPH_CHECK_PERIOD`` has passed, and by a
 timer) is logged as an error, and while it is there ``node.on_foreign_publisher`` says
-what the fins do: ``safe`` (default) applies the safe command, ``ignore`` goes on with
-the allocation's commands.
+what the fins do: ``ignore`` (default) goes on with the allocation's commands, ``safe``
+applies the safe command. Without the publishers' identity (no GID, see
+``message_source``) the guard drops every command while another publisher is there, so
+the fins go safe through the command watchdog either way. The guidance setpoint it
+reads (``stop_at_target``) is guarded the same way (from the guidance only).
 
 ``applied_wrench`` (the fin forces and moment of each step, simulation only) is for
 diagnostics: it is published only while somebody subscribes (a recorder, ``ros2 topic
@@ -48,7 +51,6 @@ frequency, neutral deflection) and publishes that state, then exits with code
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 import signal
 import threading
@@ -57,67 +59,23 @@ import time
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 import rclpy
-from robcutt_common import topics
+from robcutt_common import stop_signals, topics
 from robcutt_common.conversions import ns_to_stamp, seconds_to_ns, stamp_to_ns, yaw_to_quaternion
 from robcutt_common.fin import FinSetpoint
-from robcutt_common.spec import param, validate
 from robcutt_msgs.msg import FinCommand, GuidanceSetpoint
 from robcutt_ros import qos
 from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.message_source import node_path, PublisherGuard, resolve_node
 from robcutt_ros.node_main import arm_stop_deadline, run_node
 from robcutt_ros.ros_params import log_summary, ParameterBinding
+from robcutt_sim.nodes.settings import (LOCKSTEP, OUTPUTS, REALTIME,  # noqa: F401
+                                        VehicleNodeSettings, waited_subscribers)
 from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
 from robcutt_sim.watchdog import select_command
 from rosgraph_msgs.msg import Clock
 
-REALTIME, LOCKSTEP = 'realtime', 'lockstep'
 GRAPH_CHECK_PERIOD = 0.2       # [s] wall time between checks of fin_command's publishers
 EXIT_OUTSIDE_WORK_VOLUME = 4   # exit code: the vehicle left the work volume
-
-
-@dataclasses.dataclass(frozen=True)
-class VehicleNodeSettings:
-    """Adapter settings of the vehicle node (parameters ``node.*``)."""
-
-    seed: int = param(1, 'seed of the disturbance and tracking-noise streams', min=0)
-    clock_mode: str = param(REALTIME, 'realtime: wall-clock 20 Hz; lockstep: publish /clock '
-                            'and step when the fin command arrives', choices=(REALTIME, LOCKSTEP))
-    lockstep_timeout: float = param(2.0, 'lockstep: wall time to wait for the fin command of a '
-                                    'step before stepping anyway', 's', min=0.0,
-                                    min_exclusive=True)
-    startup_timeout: float = param(60.0, 'lockstep: wall time to wait for the graph to answer '
-                                   'the first pose', 's', min=0.0, min_exclusive=True)
-    resend_period: float = param(0.2, 'lockstep: wall period of re-sending the first pose',
-                                 's', min=0.0, min_exclusive=True)
-    max_steps: int = param(0, 'stop after this many steps (0: run until shut down)', min=0)
-    stop_at_target: bool = param(False, 'lockstep: wait for the guidance setpoint of each '
-                                 'pose too; after the step whose setpoint says target_reached '
-                                 'hold (no more steps) until shut down')
-    time_limit: float = param(0.0, 'lockstep: the state at this sim time is the last one; '
-                              'hold after its answer (0: no limit)', 's', min=0.0)
-    fin_command_publishers: str = param('fin_allocation', 'comma-separated names of the '
-                                        'nodes whose fin_command the driver applies (in this '
-                                        "node's namespace, or /ns/name); '' = any publisher")
-    on_foreign_publisher: str = param('safe', 'while another node publishes fin_command: '
-                                      'safe = apply the safe command, ignore = drop its '
-                                      'commands and go on', choices=('safe', 'ignore'))
-    wait_for_subscribers: str = param('', 'comma-separated names of nodes (e.g. a recorder) '
-                                      'that must subscribe to every vehicle output before '
-                                      'the first step, so they miss nothing; NAME:OUTPUT'
-                                      '[+OUTPUT...] waits only for those outputs (pose, '
-                                      "odometry, ground_truth, applied_wrench) ('' = none)")
-    applied_wrench_decimation: int = param(1, 'publish applied_wrench (diagnostics only) at '
-                                           'every n-th step, and only while somebody '
-                                           'subscribes (1 = every step)', 'steps', min=1)
-
-    def __post_init__(self):
-        validate(self)
-        waited_subscribers(self.wait_for_subscribers, OUTPUTS)
-
-
-# the output topics, by the names node.wait_for_subscribers knows them
-OUTPUTS = (topics.POSE, topics.ODOMETRY, topics.GROUND_TRUTH, topics.APPLIED_WRENCH)
 
 
 class VehicleNode(ManagedNode):
@@ -213,7 +171,7 @@ class VehicleNode(ManagedNode):
     def _destroy_fin_guard(self) -> None:
         guard, self.fin_guard = getattr(self, 'fin_guard', None), None
         if guard is not None:
-            guard.subscription.destroy()
+            guard.destroy()
 
     def destroy_node(self):
         self._destroy_fin_guard()
@@ -455,25 +413,6 @@ def run_lockstep(node: VehicleNode, executor) -> None:
         node.advance()
 
 
-def waited_subscribers(spec: str, outputs) -> list:
-    """``node.wait_for_subscribers`` as ``[(node name, outputs or None = all)]``.
-
-    Raises ValueError naming an unknown output (``outputs``: the known names).
-    """
-    waited = []
-    for entry in (e.strip() for e in spec.split(',')):
-        if not entry:
-            continue
-        name, _, wanted = entry.partition(':')
-        chosen = [o.strip() for o in wanted.split('+') if o.strip()] if wanted else None
-        for o in chosen or ():
-            if o not in outputs:
-                raise ValueError(f'node.wait_for_subscribers: {entry!r}: unknown output '
-                                 f'{o!r} (one of {", ".join(sorted(outputs))})')
-        waited.append((name.strip(), chosen))
-    return waited
-
-
 def wait_for_subscribers(node: VehicleNode, executor) -> None:
     waited = waited_subscribers(node.settings.wait_for_subscribers, node.outputs())
     if not waited:
@@ -498,6 +437,12 @@ def running() -> bool:
     return rclpy.ok() and not _STOP.is_set()
 
 
+def _stop_if_signalled() -> None:
+    """Stop on a signal noted before the spin began (robcutt_common.stop_signals)."""
+    if stop_signals.received() is not None:
+        _STOP.set()
+
+
 def stop_requested() -> bool:
     """Return True once SIGINT/SIGTERM reached :func:`spin`.
 
@@ -515,10 +460,14 @@ def spin(node: VehicleNode, executor) -> None:
     went out and its pose did not); the node then exits 0.
     """
     def on_signal(signum, frame) -> None:
+        stop_signals.note(signum)
         _STOP.set()
         arm_stop_deadline()    # the stop starts now: bounded (robcutt_ros.node_main)
 
-    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    previous = {s: signal.signal(s, on_signal) for s in stop_signals.STOP_SIGNALS}
+    _stop_if_signalled()       # one that came before this handler
+    if _STOP.is_set():
+        arm_stop_deadline()
     try:
         while running() and not (node.active and node.finished()):
             if not node.active:
