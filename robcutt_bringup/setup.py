@@ -40,6 +40,8 @@ setup(
             'stability = robcutt_bringup.run.entry:stability',
             'calibrate = robcutt_bringup.run.entry:calibrate',
             'bench_tune_pid = robcutt_bringup.run.entry:bench_tune_pid',
+            'bench_paper_experiments = robcutt_bringup.run.entry:bench_paper_experiments',
+            'bench_approach = robcutt_bringup.run.entry:bench_approach',
         ],
     },
 )

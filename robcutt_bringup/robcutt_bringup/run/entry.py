@@ -24,3 +24,6 @@ sweep = entry_point('robcutt_bringup.bench.sweep', 'sweep', CLI)
 stability = entry_point('robcutt_bringup.analysis.stability', 'stability', CLI)
 calibrate = entry_point('robcutt_bringup.analysis.calibrate', 'calibrate', CLI)
 bench_tune_pid = entry_point('robcutt_bringup.bench.tune_pid', 'bench_tune_pid', CLI)
+bench_paper_experiments = entry_point('robcutt_bringup.bench.paper_experiments',
+                                      'bench_paper_experiments', CLI)
+bench_approach = entry_point('robcutt_bringup.bench.approach', 'bench_approach', CLI)
