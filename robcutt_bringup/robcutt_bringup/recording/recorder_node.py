@@ -59,6 +59,7 @@ from robcutt_bringup.recording import msgdef
 from robcutt_bringup.recording.bag_writer import BagWriter, DEFAULT_CHUNK_SIZE
 from robcutt_bringup.recording.sim_stamps import SimClockStamper
 from robcutt_common import stop_signals
+from robcutt_common.output_paths import check_new_folder
 from robcutt_ros.node_main import command_line, dump_stacks_on_sigusr1, run_session
 
 EXCLUDED_BY_DEFAULT = ('/rosout', '/parameter_events')
@@ -154,8 +155,9 @@ class Recorder(Node):
     def __init__(self, node_name: str = 'recorder', **node_kwargs):
         super().__init__(node_name, **node_kwargs)
         self.params = self._declare_parameters()
-        self.bag = BagWriter(self.params.output or default_output(),
-                             chunk_size=self.params.chunk_size).open()
+        output = self.params.output or default_output()
+        check_new_folder(output, 'output')      # probed: a ValueError naming it, exit 2
+        self.bag = BagWriter(output, chunk_size=self.params.chunk_size).open()
         self._explicit = tuple(self.resolve_topic_name(t) for t in self.params.topics)
         self._subscriptions_by_topic: dict = {}
         self._skipped: dict = {}      # topic -> reason, reported once
