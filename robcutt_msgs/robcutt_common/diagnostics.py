@@ -4,13 +4,11 @@ A node fills a :class:`Health` with what it knows (lifecycle state, age of its n
 input, safe mode, drops, restarts, its own key values) and :func:`status` turns it into
 a level, a message and the key values of one ``diagnostic_msgs/DiagnosticStatus``:
 
-* ERROR: stale input (older than the node's stale timeout) on a node that acts on it,
-  the node in its safe mode while active, or a second node publishing on an input that
-  must have one publisher (``topics.SINGLE_PUBLISHER``; on a guarded input its messages
-  are dropped, and the status says so);
-* WARN: not active (a managed node that computes nothing); active but no input yet;
-  stale input on a node that only watches it; a saturation fraction of more than
-  ``SATURATION_WARN`` over the last ``SATURATION_WINDOW``; the mission on hold;
+* ERROR: stale input on a node that acts on it, the node in its safe mode while active,
+  a second node publishing on an input that must have one (``topics.SINGLE_PUBLISHER``;
+  on a guarded input its messages are dropped, and the status says so);
+* WARN: not active; active but no input yet; stale input on a node that only watches
+  it; saturated more than ``SATURATION_WARN`` of ``SATURATION_WINDOW``; mission on hold;
 * OK otherwise.
 
 The status name follows the ``diagnostic_updater`` convention ``"<node name>: <task>"``

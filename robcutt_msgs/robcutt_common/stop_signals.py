@@ -1,19 +1,16 @@
 """SIGINT and SIGTERM from an executable's first line: noted, never lost, no traceback.
 
 Every robcutt executable starts in :func:`entry_point`: it installs :func:`install`
-before it imports anything slow (rclpy, numpy, the node's module), then runs the
-program. During the imports a stop signal ends the process at once with one line
-(nothing exists yet to clean up, and an exception raised inside an import can come out
-as another, e.g. numpy's ``ImportError``). From the
-program's start on, a node only notes it (:func:`received`) and ends at its next check,
-after destroying what it built; a command-line tool keeps the ``KeyboardInterrupt``
-(exit 128 + signal). A handler
-is installed even over an inherited ``SIG_IGN`` (a shell's background job): an explicit
-``kill -INT`` must stop a node. Signals inherited blocked are unblocked once the handler
-is in place: the launcher starts its children so (:func:`block_in_child`), so a signal
-sent while a child's interpreter starts waits for the handler instead of raising in
-``site``. The limits (what Python's own start-up does before the first line) are in
-``doc/failure-behaviour.md``. Standard library only.
+before it imports anything slow (rclpy, numpy, the node's module). During the imports a
+stop signal ends the process at once with one line (nothing exists yet to clean up, and
+an exception raised inside an import can come out as another, e.g. numpy's
+``ImportError``). From the program's start on, a node only notes it (:func:`received`)
+and ends at its next check; a command-line tool gets one ``KeyboardInterrupt`` (exit
+128 + signal). The handler replaces an inherited ``SIG_IGN`` (a shell's background job),
+and inherited blocked signals are unblocked once it is in place: the launcher starts its
+children so (:func:`block_in_child`), and a signal sent while a child's interpreter
+starts waits for the handler. The limits are in ``doc/failure-behaviour.md``. Standard
+library only.
 """
 from __future__ import annotations
 

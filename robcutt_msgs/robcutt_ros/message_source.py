@@ -7,11 +7,9 @@ GID, although rmw takes it with every message (``rmw_message_info_t.publisher_gi
 calls ``callback(msg, source)`` with a :class:`Source`: the publisher's GID and its
 sequence number. :class:`PublisherDirectory` maps a GID to the node that owns that
 publisher (from ``get_publishers_info_by_topic``, whose ``endpoint_gid`` is the same
-16 bytes with rmw_fastrtps), so a consumer can accept a message from the expected node
-only: :class:`PublisherGuard`, the input guard of the fin driver and of every managed
-node's control-chain input (``robcutt_common.topics.GUARDED``); what it can and cannot
-stop without DDS security is in ``doc/security.md``.
-
+16 bytes with rmw_fastrtps): :class:`PublisherGuard`, the input guard of the fin driver
+and of every managed node's control-chain input (``robcutt_common.topics.GUARDED``),
+takes messages from the expected node only (what it cannot stop: ``doc/security.md``).
 The subscription is an rclpy ``Waitable``: the executor waits on it as on any
 subscription (checked with the ``SingleThreadedExecutor`` and rclpy's ``EventsExecutor``).
 """

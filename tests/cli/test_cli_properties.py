@@ -23,8 +23,8 @@ import signal
 import string
 import subprocess
 
-import pytest
 from hypothesis import given, HealthCheck, settings, strategies as st
+import pytest
 
 from robcutt_bringup.graph_nodes import GRAPH
 from robcutt_bringup.launch.processes import executable_path
@@ -34,8 +34,8 @@ from robcutt_common.spec import flatten, nested_type
 pytestmark = pytest.mark.slow
 
 MESSAGE_LIMIT = 1000       # [bytes] of stderr
-SETTINGS = dict(deadline=None, derandomize=True, database=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+SETTINGS = {'deadline': None, 'derandomize': True, 'database': None,
+            'suppress_health_check': [HealthCheck.too_slow, HealthCheck.data_too_large]}
 COUNTS: dict = {}           # entry point -> generated cases checked
 
 
@@ -133,6 +133,9 @@ def bad_override(draw) -> str:
     return f'{node}.{key}={draw(BROKEN_YAML)}'
 
 
+HEAD_KEYS = ('name', 'description', 'seed', 'time_limit', 'period', 'metrics', 'tuning')
+
+
 def _nested(depth: int) -> str:
     return 'scenario: ' + '[' * depth + ']' * depth + '\n'
 
@@ -171,11 +174,14 @@ def bad_scenario_text(draw) -> str:
         return draw(st.sampled_from(['scenario: [1]\n', 'parameters: 5\n',
                                      'parameters: {guidance: [1]}\n', 'scenario: abc\n']))
     if kind == 'head-key':
-        return f'scenario: {{{draw(IDENT.filter(lambda k: k not in ("name", "description", "seed", "time_limit", "period", "metrics", "tuning")))}: 1}}\n'
+        key = draw(IDENT.filter(lambda k: k not in HEAD_KEYS))
+        return f'scenario: {{{key}: 1}}\n'
     if kind == 'seed':
-        return f'scenario: {{seed: {draw(st.sampled_from(["-1", "4294967296", "1.5", "abc"]))}}}\n'
+        seed = draw(st.sampled_from(['-1', '4294967296', '1.5', 'abc']))
+        return f'scenario: {{seed: {seed}}}\n'
     if kind == 'time-limit':
-        return f'scenario: {{time_limit: {draw(st.sampled_from(["0", "-1", ".nan", "86401", "x"]))}}}\n'
+        limit = draw(st.sampled_from(['0', '-1', '.nan', '86401', 'x']))
+        return f'scenario: {{time_limit: {limit}}}\n'
     return draw(BROKEN_YAML) + '\n'
 
 

@@ -17,11 +17,10 @@ import subprocess
 import sys
 import textwrap
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from graph_tools import launcher_domain
 import numpy as np
 import pytest
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-
-from graph_tools import launcher_domain
 from robcutt_bringup.launch.processes import executable_path
 from robcutt_bringup.run.trajectory import read_csv
 
@@ -142,14 +141,14 @@ def test_a_spoofed_pose_odometry_setpoint_and_effort_change_nothing(probe, tmp_p
                             '--trajectory', str(tmp_path / 'local.csv')],
                            capture_output=True, text=True, timeout=300)
     assert local.returncode == 3, local.stderr[-2000:]
-    g, l = read_csv(str(tmp_path / 'graph.csv')), read_csv(str(tmp_path / 'local.csv'))
-    assert len(g['t']) == len(l['t']) == round(LIMIT / 0.05) + 1
+    g, loc = read_csv(str(tmp_path / 'graph.csv')), read_csv(str(tmp_path / 'local.csv'))
+    assert len(g['t']) == len(loc['t']) == round(LIMIT / 0.05) + 1
     for col in ('x', 'y', 'z', 'psi', 'u', 'v', 'w', 'r', 'x_meas', 'y_meas', 'z_meas',
                 'psi_meas', 'fin_left_hz', 'fin_right_hz', 'amplitude', 'phase',
                 'deflection'):
-        np.testing.assert_allclose(g[col], l[col], rtol=0, atol=1e-9, err_msg=col)
+        np.testing.assert_allclose(g[col], loc[col], rtol=0, atol=1e-9, err_msg=col)
     # the path error during the intrusion is the one without it, and stays at its level
-    errors = {name: _path_errors(run) for name, run in (('graph', g), ('local', l))}
+    errors = {name: _path_errors(run) for name, run in (('graph', g), ('local', loc))}
     during = (g['t'] >= first * 1e-9 - 1e-9) & (g['t'] <= last * 1e-9 + 1e-9)
     before = (g['t'] < first * 1e-9 - 1e-9) & (g['t'] >= first * 1e-9 - 5.0)
     assert during.sum() >= 20 and before.sum() >= 20
@@ -172,7 +171,7 @@ def test_a_spoofed_pose_odometry_setpoint_and_effort_change_nothing(probe, tmp_p
         logs['heading_controller']
     assert ("/robcutt/guidance/setpoint from /intruder, not from ['/robcutt/guidance']: "
             'dropped') in logs['heading_controller']
-    assert ("/robcutt/heading/effort from /intruder, not from "
+    assert ('/robcutt/heading/effort from /intruder, not from '
             "['/robcutt/heading_controller']: dropped") in logs['fin_allocation']
     named = [s for s in statuses if s.name.startswith('guidance:') and
              '/intruder on /robcutt/pose: its messages are dropped' in s.message]

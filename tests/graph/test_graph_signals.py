@@ -17,9 +17,8 @@ import signal
 import subprocess
 import time
 
-import pytest
-
 from graph_tools import launcher_domain, pid_gone, unique_namespace
+import pytest
 from robcutt_bringup.launch.processes import _terminate_with_parent, executable_path
 from robcutt_bringup.launch.processes import NodeProcess
 
@@ -87,7 +86,7 @@ def test_an_early_sigint_ends_every_node_within_5_s(tmp_path, package, executabl
 
 
 def _ignoring_sigint() -> None:
-    _terminate_with_parent()
+    _terminate_with_parent()                       # the launcher's start: blocked
     signal.signal(signal.SIGINT, signal.SIG_IGN)   # what a shell gives a background job
 
 
@@ -96,7 +95,12 @@ def _ignoring_sigint() -> None:
                                                  ('heading_controller', 'robcutt_control')])
 def test_an_inherited_sig_ign_does_not_make_a_node_deaf(tmp_path, executable, package):
     """``vehicle & sleep 0.3; kill -INT $!`` in a script: the shell starts the job with
-    SIGINT ignored. The node installs its handler over it, so the SIGINT ends it."""
+    SIGINT ignored, which rclpy's late handler took over only after its start-up, so a
+    SIGINT before was lost. The entry point installs its handler over SIG_IGN. Started
+    with the signals blocked (a blocked signal is kept even while ignored), the SIGINT
+    0.3 s after the start waits for that handler, however slow the start on a loaded
+    machine; without the block, one that comes before the interpreter reaches the entry
+    point's first line is lost (doc/failure-behaviour.md, "Limits")."""
     log = open(tmp_path / 'node.log', 'w')
     proc = subprocess.Popen([executable_path(package, executable), '--ros-args', '-r',
                              f'__ns:=/{unique_namespace("ign")}'], stdout=log,
