@@ -22,6 +22,7 @@ import math
 import time
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
@@ -186,12 +187,16 @@ class PublisherDirectory:
     """GID -> (node namespace, node name) of the publishers on one topic, from the graph.
 
     Refreshed on demand: a GID not known (or not named) yet triggers a graph query, at
-    most one per ``min_refresh`` s.
+    most one per ``min_refresh`` s. A GID the graph once named keeps that name
+    (``named``): a writer's GID is never reused, and the graph can list a known publisher
+    as unnamed for a moment (a participant's discovery information being replaced), which
+    must not hold back its messages.
     """
 
     def __init__(self, node, topic: str, min_refresh: float = 0.05):
         self._node, self.topic = node, topic
         self._owners: dict = {}
+        self.named: dict = {}           # gid -> (namespace, name), once named
         self._min_refresh = min_refresh
         self._refreshed = -math.inf
 
@@ -199,6 +204,7 @@ class PublisherDirectory:
         self._owners = {gid_bytes(i.endpoint_gid): (i.node_namespace, i.node_name)
                         for i in self._node.get_publishers_info_by_topic(self.topic)}
         self._refreshed = time.monotonic()
+        self.named.update((g, o) for g, o in self._owners.items() if _named(o))
         return self._owners
 
     def due(self) -> bool:
@@ -210,10 +216,9 @@ class PublisherDirectory:
 
         None while the graph does not name it.
         """
-        if not _named(self._owners.get(gid)) and self.due():
+        if gid not in self.named and self.due():
             self.refresh()
-        owner = self._owners.get(gid)
-        return owner if _named(owner) else None
+        return self.named.get(gid)
 
     def publishers(self) -> dict:
         """GID -> (namespace, name) of every publisher the graph names now."""
@@ -230,6 +235,7 @@ def node_path(owner: tuple | None) -> str:
 
 FOREIGN_POLICIES = ('safe', 'ignore')
 ANY_PUBLISHER = '*'       # an allowed-publisher entry: any publisher (no check)
+PENDING_RETRY = 0.01      # [s] steady time between re-checks of an unnamed publisher
 
 
 def resolve_node(name: str, namespace: str) -> str:
@@ -255,8 +261,9 @@ class PublisherGuard:
     node goes to ``callback(msg)``; any other is dropped, counted per publisher
     (``dropped``) and logged (an ERROR the first time, then a throttled count). A
     publisher whose node the graph cannot name yet (its node's discovery info is late)
-    is re-checked for ``pending_timeout`` s (at its next message, at ``check_pending``)
-    before its newest message is dropped: a message nobody can vouch for is not used.
+    is re-checked every ``PENDING_RETRY`` s (a steady-clock timer while one waits) for
+    ``pending_timeout`` s before its newest message is dropped: a message nobody can
+    vouch for is not used.
 
     ``foreign_present`` says a publisher of another node is on the topic; the owner
     decides what that means for the actuator. It is set, with an ERROR naming that node
@@ -299,12 +306,14 @@ class PublisherGuard:
         self.foreign_present = False
         self._reported: set = set()       # foreign publishers already logged
         self._pending: dict = {}          # gid -> (msg, monotonic arrival)
+        self._retry = None                # the timer of check_pending while one waits
 
     def destroy(self) -> None:
         """Destroy the subscription (once; later calls do nothing)."""
         subscription, self.subscription = self.subscription, None
         if subscription is None:
             return
+        self._stop_retry()
         if self.identity:
             subscription.destroy()
         else:
@@ -326,9 +335,27 @@ class PublisherGuard:
             self.check_pending()
         path = self._owner_path(source.gid)
         if path is None:
-            self._pending[source.gid] = (msg, time.monotonic())
+            self._hold(source.gid, msg)
             return
         self._decide(msg, path)
+
+    def _hold(self, gid: bytes, msg) -> None:
+        """Keep ``msg`` until the graph names its publisher; re-check on a timer meanwhile."""
+        self._pending[gid] = (msg, time.monotonic())
+        if self._retry is None:
+            self._retry = Node.create_timer(self._node, PENDING_RETRY, self._retry_pending,
+                                            clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def _retry_pending(self) -> None:
+        self.directory.refresh()
+        self.check_pending()
+        if not self._pending:
+            self._stop_retry()
+
+    def _stop_retry(self) -> None:
+        timer, self._retry = self._retry, None
+        if timer is not None:
+            self._node.destroy_timer(timer)
 
     def _on_unidentified(self, msg) -> None:
         """Fail safe: use a message only while the graph lists allowed publishers only."""

@@ -156,6 +156,23 @@ def test_supervisor_restarts_a_chain_node_at_most_max_restarts_times(tmp_path, c
     assert guidance.starts == 2
 
 
+def test_a_node_that_refuses_a_transition_is_named_with_its_reason(tmp_path, capsys):
+    """What the launcher prints when a node refuses its configure: the node, the
+    transition, the others' exit codes and the node's last log lines (its reason)."""
+    from robcutt_bringup.launch.lifecycle_driver import TransitionFailed
+    from robcutt_bringup.launch.processes import NodeProcess
+    log = tmp_path / 'guidance.log'
+    log.write_text('[ERROR] [1.0] [guidance]: configure failed: invalid parameters: '
+                   'LosParams.lookahead = 9.0 m: must be < 2*R_h\n')
+    started = [NodeProcess('guidance', 'robcutt_guidance', 'guidance', [], str(log))]
+    failed = TransitionFailed('guidance', 'configure', 'the node refused the transition')
+    run_summary.report_failure(('guidance', failed), {'guidance': 0, 'vehicle': 0}, started)
+    err = capsys.readouterr().err
+    assert err.startswith('bringup: node guidance failed to configure: the node refused the '
+                          'transition; stopped the others (vehicle: 0)')
+    assert 'bringup: last lines of guidance:' in err and 'must be < 2*R_h' in err
+
+
 def test_supervisor_never_restarts_the_vehicle_and_ignores_a_stopping_node(tmp_path):
     sup = Supervisor({}, str(tmp_path), lambda text: None, 'restart', max_restarts=5)
     chain, vehicle = FakeProcess('fin_allocation'), FakeProcess('vehicle')

@@ -30,7 +30,7 @@ def _double(name, value):
 # cross-parameter rules the dataclass refuses, in its words.
 @pytest.mark.parametrize('package, executable, name, value, reason', [
     ('robcutt_guidance', 'path_generator', 'radius', -1.0,
-     'Parameter radius out of range Min: 0.0, Max: 1.7976931348623157e+308, value: -1.0'),
+     'Parameter radius out of range Min: 0.0, Max: 100.0, value: -1.0'),
     ('robcutt_guidance', 'guidance', 'lookahead', 0.0, 'lookahead = 0.0 m: must be > 0.0'),
     ('robcutt_control', 'heading_controller', 'omega_o', -4.0,
      'Parameter omega_o out of range Min: 0.0, Max: 1.7976931348623157e+308, value: -4.0'),

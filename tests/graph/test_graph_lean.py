@@ -102,7 +102,7 @@ def _feed(ctrl, k: int) -> None:
 
 def test_controller_state_only_while_somebody_subscribes():
     ns = unique_namespace('lean')
-    rclpy.init(args=['--ros-args', '-r', f'__ns:=/{ns}', '-p', 'node.stale_timeout:=1e10'])
+    rclpy.init(args=['--ros-args', '-r', f'__ns:=/{ns}', '-p', 'node.time_source:=stamps'])
     nodes = []
     try:
         ctrl = ControllerNode(DEPTH)

@@ -112,7 +112,8 @@ def test_an_invalid_parameter_fails_configure_and_the_node_stays_unconfigured(pr
         assert not lc.set('guidance', Transition.TRANSITION_CONFIGURE, [proc])
         assert lc.state('guidance', [proc]) == 'unconfigured'
         log = (tmp_path / 'guidance.log').read_text()
-        assert 'configure failed: invalid parameters: GuidanceParams.lookahead' in log
+        assert ('configure failed: invalid parameters: parameter lookahead = -0.3: '
+                'GuidanceParams.lookahead') in log
     finally:
         assert stop(proc) == 0
 
@@ -191,12 +192,16 @@ def _bringup(tmp_path, *extra):
     return ns, cmd
 
 
-def test_the_launcher_names_a_node_that_fails_a_transition(tmp_path):
+def test_a_node_setting_the_node_would_refuse_is_refused_before_any_node_starts(tmp_path):
+    """Issue 22, defect 15: the scenario's node settings are checked with it (the node
+    failed its configure after every node had started, before). The launcher's report of
+    a node that refuses a transition: tests/bringup/test_launcher_parts.py."""
     _, cmd = _bringup(tmp_path, '--set', 'guidance.node.stale_timeout=-1')
     run = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    assert run.returncode == 1
-    assert 'node guidance failed to configure: the node refused the transition' in run.stderr
-    assert 'GuidanceNodeSettings.stale_timeout' in run.stderr
+    assert run.returncode == 2, run.stderr[-2000:]
+    assert run.stderr.startswith('bringup: guidance: node settings: PoseInputSettings.'
+                                 'stale_timeout = -1.0 s: must be > 0.0 s'), run.stderr
+    assert not (tmp_path / 'run').exists()
 
 
 def test_manual_lifecycle_leaves_every_node_unconfigured_for_ros2_lifecycle_set(probe,

@@ -79,8 +79,9 @@ def test_guidance_node_equals_los_guidance(probe, tmp_path):
 
 def test_heading_controller_node_equals_heading_adrc(probe, tmp_path):
     ns = unique_namespace('heading')
+    # its "now" is the newest input stamp (the test's stamps start at 0.05 s)
     proc = start_node('robcutt_control', 'heading_controller', ns,
-                      {'node': {'stale_timeout': 1e10}}, tmp_path)
+                      {'node': {'time_source': 'stamps'}}, tmp_path)
     try:
         node = probe.node
         efforts, states = [], []
@@ -129,8 +130,9 @@ def test_heading_controller_node_equals_heading_adrc(probe, tmp_path):
 
 def test_fin_allocation_node_equals_fin_allocator(probe, tmp_path):
     ns = unique_namespace('alloc')
+    # its "now" is the newest effort stamp (the test's stamps start at 0.05 s)
     proc = start_node('robcutt_control', 'fin_allocation', ns,
-                      {'node': {'stale_timeout': 1e10}}, tmp_path)
+                      {'node': {'time_source': 'stamps'}}, tmp_path)
     try:
         node = probe.node
         got = []
