@@ -247,7 +247,7 @@ def _children() -> set:
 
 @pytest.fixture(scope='module')
 def work(tmp_path_factory):
-    """A folder for the generated files, and the processes alive before the tests."""
+    """Give a folder for the generated files, and the processes alive before the tests."""
     before = _children()
     path = tmp_path_factory.mktemp('properties')
     yield path
@@ -321,7 +321,7 @@ def test_bringup_refuses_generated_bad_inputs(work):
 
 @pytest.fixture(scope='module')
 def bag(work):
-    """A small finished bag (a bag folder: the MCAP file and metadata.yaml)."""
+    """Write a small finished bag folder (the MCAP file and metadata.yaml)."""
     from nav_msgs.msg import Odometry
     from rclpy.serialization import serialize_message
 

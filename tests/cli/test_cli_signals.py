@@ -17,7 +17,6 @@ from robcutt_bringup.launch.processes import executable_path
 pytestmark = pytest.mark.slow
 
 
-
 def _sweep(*args) -> subprocess.Popen:
     return subprocess.Popen([executable_path('robcutt_bringup', 'sweep'), *args,
                              '--no-progress'], stdout=subprocess.PIPE,
@@ -25,8 +24,10 @@ def _sweep(*args) -> subprocess.Popen:
 
 
 def _interrupt(proc, after: float) -> tuple:
-    """SIGINT ``proc`` ``after`` s from now; (exit code, stderr). It must end within the
-    60 s it took before to answer at all."""
+    """SIGINT ``proc`` ``after`` s from now; (exit code, stderr).
+
+    It must end within the 60 s it took before to answer at all.
+    """
     try:
         due = time.monotonic() + after
         while time.monotonic() < due and proc.poll() is None:
@@ -43,8 +44,11 @@ def _interrupt(proc, after: float) -> tuple:
 
 @pytest.mark.timeout(300)
 def test_a_ctrl_c_while_a_large_sweep_checks_its_runs_is_answered():
-    """100 000 runs, each with its own drawn lookahead: checking them all takes minutes;
-    the SIGINT comes 3 s after the start."""
+    """A Ctrl-C while a large sweep checks its runs is answered.
+
+    100 000 runs, each with its own drawn lookahead: checking them all takes minutes; the
+    SIGINT comes 3 s after the start.
+    """
     proc = _sweep('--runs', '100000', '--draw', 'guidance.lookahead=uniform(0.2,0.4)')
     code, err = _interrupt(proc, 3.0)    # well inside the check of 100 000 runs
     assert code == 130, err[-2000:]

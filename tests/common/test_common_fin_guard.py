@@ -91,9 +91,12 @@ def test_the_vehicle_checks_the_graph_before_its_steps_with_no_executor(context)
 
 
 def test_without_the_publishers_identity_the_guard_fails_safe(context):
-    """No GID (rcl's take out of reach): a message is used only while the graph lists the
-    allowed publisher alone; while another one (or one the graph cannot name) is there,
-    every message is dropped, so the input goes stale and its consumer safe."""
+    """Without a GID the guard uses a message only while the allowed publisher is alone.
+
+    No GID (rcl's take out of reach): a message is used only while the graph lists the allowed
+    publisher alone; while another one (or one the graph cannot name) is there, every message
+    is dropped, so the input goes stale and its consumer safe.
+    """
     import rclpy
     node = rclpy.create_node('guard_without_identity', context=context)
     try:

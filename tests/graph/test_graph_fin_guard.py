@@ -20,13 +20,11 @@ import subprocess
 import sys
 import textwrap
 
+from geometry_msgs.msg import PoseStamped
+from graph_tools import launcher_domain, start_node, stop, unique_namespace
 import numpy as np
 import pytest
 import rclpy
-from geometry_msgs.msg import PoseStamped
-from rosgraph_msgs.msg import Clock
-
-from graph_tools import launcher_domain, start_node, stop, unique_namespace
 from robcutt_bringup.launch.processes import executable_path
 from robcutt_bringup.run.trajectory import read_csv
 from robcutt_common import topics
@@ -34,7 +32,9 @@ from robcutt_common.conversions import stamp_to_ns
 from robcutt_common.fin import FinSetpoint
 from robcutt_msgs.msg import FinCommand
 from robcutt_ros import qos
-from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
+from robcutt_sim.defaults import vehicle_defaults
+from robcutt_sim.vehicle import SimulatedVehicle
+from rosgraph_msgs.msg import Clock
 
 pytestmark = pytest.mark.graph
 
@@ -104,15 +104,15 @@ def test_an_intruder_on_fin_command_changes_nothing_and_is_named_and_counted(tmp
     finally:
         sent = _stop_intruder(intruder)
     assert graph.returncode == 3, graph.stderr[-3000:]     # the time limit, not reached
-    local = subprocess.run([executable_path('robcutt_bringup', 'simulate'), '--scenario',
-                            'paper_n1', '--json', '--time-limit', limit,
-                            '--trajectory', str(tmp_path / 'local.csv')],
-                           capture_output=True, text=True, timeout=300)
-    g, l = read_csv(str(tmp_path / 'graph.csv')), read_csv(str(tmp_path / 'local.csv'))
-    assert len(g['t']) == len(l['t']) == 801
+    subprocess.run([executable_path('robcutt_bringup', 'simulate'), '--scenario',
+                    'paper_n1', '--json', '--time-limit', limit,
+                    '--trajectory', str(tmp_path / 'local.csv')],
+                   capture_output=True, text=True, timeout=300)
+    g, loc = read_csv(str(tmp_path / 'graph.csv')), read_csv(str(tmp_path / 'local.csv'))
+    assert len(g['t']) == len(loc['t']) == 801
     for col in ('x', 'y', 'z', 'psi', 'u', 'v', 'w', 'r', 'fin_left_hz', 'fin_right_hz',
                 'amplitude', 'phase', 'deflection'):
-        np.testing.assert_allclose(g[col], l[col], rtol=0, atol=1e-9, err_msg=col)
+        np.testing.assert_allclose(g[col], loc[col], rtol=0, atol=1e-9, err_msg=col)
     assert np.all(np.abs(g['fin_left_hz'] - 2.0) > 1e-6)   # never the intruder's command
 
     summary = json.loads(graph.stdout)
@@ -129,21 +129,24 @@ def test_an_intruder_on_fin_command_changes_nothing_and_is_named_and_counted(tmp
     log = (tmp_path / 'run' / 'vehicle.log').read_text()
     assert '[ERROR]' in log and 'second publisher on /robcutt/fin_command: /intruder' in log
     assert "/robcutt/fin_command from /intruder, not from ['/robcutt/fin_allocation']: " \
-        "dropped" in log
+        'dropped' in log
     assert "dropped fin commands from foreign publishers: {'/intruder': " in log
 
 
 MAX_STEPS = 4000         # the vehicle's own bound (200 s of sim time); the test stops it
 SAFE_STEPS = 60          # the test stops the run this many poses after the switch shows
-SAFE = FinSetpoint.safe(VehicleParams().fins.amplitude_min, VehicleParams().fins.phase_initial)
+SAFE = FinSetpoint.safe(vehicle_defaults().fins.amplitude_min,
+                        vehicle_defaults().fins.phase_initial)
 CRUISE = FinSetpoint(1.2, 1.0, 0.5236, 0.6981, 0.05)
 HOSTILE = FinSetpoint(2.0, -2.0, 0.5236, 0.6981, 0.0)
 
 
 def _replay(switch: int, steps: int) -> dict:
-    """Stamp [ns] -> measured position of the plant stepped with CRUISE, then SAFE from
-    step ``switch`` on, for the poses of steps 0 .. steps - 1."""
-    vehicle = SimulatedVehicle(VehicleParams(), 4)
+    """Stamp [ns] -> measured position of the plant stepped with CRUISE, then SAFE.
+
+    SAFE from step ``switch`` on, for the poses of steps 0 .. steps - 1.
+    """
+    vehicle = SimulatedVehicle(vehicle_defaults(), 4)
     out = {}
     for k in range(steps):
         m = vehicle.measure()
@@ -153,17 +156,12 @@ def _replay(switch: int, steps: int) -> dict:
     return out
 
 
-def _lockstep_with_intruder(probe, tmp_path, settings: dict, done) -> tuple:
-    """The vehicle alone in lockstep, answered by the probe (its allowed publisher) with
-    CRUISE; a second node answers every pose with HOSTILE from step 20 on. Runs until
-    ``done(poses, diverged)`` (a deadline, not a step count, so the test does not race
-    the end of the run). Returns (stamp -> pose message, the step of the first pose that
-    is not the cruise run's (or None), the vehicle's log, its exit code)."""
-    ns = unique_namespace('guard')
-    proc = start_node('robcutt_sim', 'vehicle', ns,
-                      {'node': {'clock_mode': 'lockstep', 'seed': 4, 'max_steps': MAX_STEPS,
-                                'fin_command_publishers': '/test_probe', **settings}},
-                      tmp_path)
+def _answer_each_pose(probe, ns) -> tuple:
+    """Answer every pose of the vehicle in ``ns`` with CRUISE; from step 20 on, HOSTILE too.
+
+    HOSTILE comes from a second node, ``intruder``. Returns (stamp [ns] -> first pose of the
+    stamp, a list that gets the step of the first pose that is not the cruise run's).
+    """
     node = probe.node
     intruder_node = rclpy.create_node('intruder', context=probe.context)
     probe.executor.add_node(intruder_node)
@@ -193,6 +191,22 @@ def _lockstep_with_intruder(probe, tmp_path, settings: dict, done) -> tuple:
             pub.publish(cmd)
     node.create_subscription(PoseStamped, f'/{ns}/{topics.POSE}', on_pose, qos.CONTROL)
     node.create_subscription(Clock, '/clock', lambda m: None, qos.CLOCK)
+    return poses, diverged
+
+
+def _lockstep_with_intruder(probe, tmp_path, settings: dict, done) -> tuple:
+    """Run the vehicle alone in lockstep with ``_answer_each_pose`` until ``done``.
+
+    ``done(poses, diverged)`` is a deadline's condition, not a step count, so the test does
+    not race the end of the run. Returns (stamp -> pose, the step of the first pose that is
+    not the cruise run's or None, the vehicle's log, its exit code, the namespace).
+    """
+    ns = unique_namespace('guard')
+    proc = start_node('robcutt_sim', 'vehicle', ns,
+                      {'node': {'clock_mode': 'lockstep', 'seed': 4, 'max_steps': MAX_STEPS,
+                                'fin_command_publishers': '/test_probe', **settings}},
+                      tmp_path)
+    poses, diverged = _answer_each_pose(probe, ns)
     try:
         assert probe.spin_until(lambda: done(poses, diverged) or proc.poll() is not None,
                                 180)
@@ -204,7 +218,7 @@ def _lockstep_with_intruder(probe, tmp_path, settings: dict, done) -> tuple:
 
 def _dropped(log: str) -> int:
     dropped = re.search(r"dropped fin commands from foreign publishers: \{'/intruder': "
-                        r"(\d+)\}", log)
+                        r'(\d+)\}', log)
     assert dropped, log[-2000:]
     return int(dropped.group(1))
 
@@ -213,10 +227,12 @@ def _dropped(log: str) -> int:
 @pytest.mark.parametrize('executor', ['single', 'events'])
 def test_by_default_the_fins_follow_the_allocation_and_drop_the_intruder(
         probe, tmp_path, monkeypatch, executor):
-    """Issue 22, defect 2: a publisher that merely exists (or sends) no longer holds the
-    vehicle safe. With the publishers' GIDs known, the fin driver follows its allowed
+    """A publisher that merely exists (or sends) does not hold the vehicle safe.
+
+    Issue 22, defect 2. With the publishers' GIDs known, the fin driver follows its allowed
     publisher and drops the intruder's commands: every pose, 80 steps past the intruder's
-    arrival, is the cruise run's to the last bit, and the intruder is named and counted."""
+    arrival, is the cruise run's to the last bit, and the intruder is named and counted.
+    """
     monkeypatch.setenv('ROBCUTT_EXECUTOR', executor)       # the node inherits it
     poses, diverged, log, code, ns = _lockstep_with_intruder(
         probe, tmp_path, {}, lambda poses, diverged: len(poses) >= 100 or diverged)
@@ -230,17 +246,19 @@ def test_by_default_the_fins_follow_the_allocation_and_drop_the_intruder(
 @pytest.mark.timeout(300)
 def test_with_on_foreign_publisher_safe_a_foreign_publisher_makes_the_fins_safe(
         probe, tmp_path):
-    """``on_foreign_publisher: safe``: once an intruder appears, the plant is stepped with
-    the safe command from one step on, never with the intruder's, and the vehicle names
-    the intruder as soon as it dropped its first command, not at its next graph check."""
+    """``on_foreign_publisher: safe``: the fins go safe once an intruder appears.
+
+    The plant is stepped with the safe command from one step on, never with the intruder's,
+    and the vehicle names the intruder as soon as it dropped its first command, not at its
+    next graph check.
+    """
     poses, first, log, code, ns = _lockstep_with_intruder(
         probe, tmp_path, {'on_foreign_publisher': 'safe'},
         lambda poses, diverged: bool(diverged) and len(poses) >= diverged[0] + SAFE_STEPS)
     assert code == 0
     assert f'second publisher on /{ns}/fin_command: /intruder' in log
     assert 'applying the safe command (node.on_foreign_publisher = safe)' in log
-    dropped = _dropped(log)
-
+    assert _dropped(log) >= 1
     got = {s: (p.pose.position.x, p.pose.position.y, p.pose.position.z)
            for s, p in poses.items()}
     last = round(max(got) / 50_000_000)
@@ -256,7 +274,6 @@ def test_with_on_foreign_publisher_safe_a_foreign_publisher_makes_the_fins_safe(
                       if f'/{ns}/fin_command from /intruder, not from' in line)
     named = next(i for i, line in enumerate(lines) if 'second publisher on' in line)
     assert named <= first_drop + 1, lines[first_drop:named + 1]
-    assert dropped >= 1
 
 
 @pytest.mark.parametrize('flags, message', [

@@ -1,15 +1,16 @@
-"""The input guard on the control chain: a spoofed pose, odometry, setpoint or effort is
-dropped and its publisher named (issue 22, defect 1).
+"""The input guard on the control chain drops a spoofed input and names its publisher.
 
-A foreign node (``/intruder``) publishes, for 10 s of wall time during a lockstep run of
-paper_n1, a pose 1 m off the vehicle's, odometry 1 m off with a hostile surge speed, a
-setpoint heading 1 rad off and the largest efforts, each at 20 Hz and stamped with the
-newest ``/clock`` (the stamp the graph joins the real messages by, the strongest
-spoof). Before the guard, the guidance followed the spoofed pose. With it, every node
-takes these topics from their one publisher only (by the publisher GID of each
-message), so the run is the in-process run to 1e-9 in every column, the path error
-during the intrusion included; the intruder is named in the nodes' logs, on
-``/diagnostics`` and in the summary.
+The input guard on the control chain: a spoofed pose, odometry, setpoint or effort is dropped and
+its publisher named (issue 22, defect 1).
+
+A foreign node (``/intruder``) publishes, for 10 s of wall time during a lockstep run of paper_n1,
+a pose 1 m off the vehicle's, odometry 1 m off with a hostile surge speed, a setpoint heading 1 rad
+off and the largest efforts, each at 20 Hz and stamped with the newest ``/clock`` (the stamp the
+graph joins the real messages by, the strongest spoof). Before the guard, the guidance followed the
+spoofed pose. With it, every node takes these topics from their one publisher only (by the
+publisher GID of each message), so the run is the in-process run to 1e-9 in every column, the path
+error during the intrusion included; the intruder is named in the nodes' logs, on ``/diagnostics``
+and in the summary.
 """
 import json
 import signal
@@ -90,8 +91,11 @@ WINDOW = 10.0    # [s] of wall time the intruder publishes
 
 
 def _path_errors(run: dict) -> np.ndarray:
-    """Path-following error [m] of a trajectory's true positions, on paper_n1's helix from
-    its first tracked pose (use_first_pose, as the run made it)."""
+    """Return the path-following error [m] of a trajectory's true positions.
+
+    Path-following error [m] of a trajectory's true positions, on paper_n1's helix from its
+    first tracked pose (use_first_pose, as the run made it).
+    """
     from types import SimpleNamespace
 
     from robcutt_bringup.analysis.metrics import path_error_series

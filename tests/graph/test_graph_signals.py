@@ -38,7 +38,7 @@ EXECUTABLES = (('robcutt_sim', 'vehicle', []), ('robcutt_guidance', 'guidance', 
 
 def _node_process(tmp_path, package: str, executable: str, arguments: list,
                   delay: float) -> NodeProcess:
-    """The launcher's own process start (processes.NodeProcess), in a fresh namespace."""
+    """Start a node as the launcher does (processes.NodeProcess), in a fresh namespace."""
     ros = ['-r', f'__ns:=/{unique_namespace("sig")}']
     if executable == 'recorder':
         ros += ['-p', f'output:={tmp_path / f"bag_{delay}"}']
@@ -94,13 +94,16 @@ def _ignoring_sigint() -> None:
 @pytest.mark.parametrize('executable, package', [('vehicle', 'robcutt_sim'),
                                                  ('heading_controller', 'robcutt_control')])
 def test_an_inherited_sig_ign_does_not_make_a_node_deaf(tmp_path, executable, package):
-    """``vehicle & sleep 0.3; kill -INT $!`` in a script: the shell starts the job with
-    SIGINT ignored, which rclpy's late handler took over only after its start-up, so a
-    SIGINT before was lost. The entry point installs its handler over SIG_IGN. Started
-    with the signals blocked (a blocked signal is kept even while ignored), the SIGINT
-    0.3 s after the start waits for that handler, however slow the start on a loaded
-    machine; without the block, one that comes before the interpreter reaches the entry
-    point's first line is lost (doc/failure-behaviour.md, "Limits")."""
+    """A SIGINT 0.3 s after a node starts from a script ends it.
+
+    ``vehicle & sleep 0.3; kill -INT $!`` in a script: the shell starts the job with SIGINT
+    ignored, which rclpy's late handler took over only after its start-up, so a SIGINT before
+    was lost. The entry point installs its handler over SIG_IGN. Started with the signals
+    blocked (a blocked signal is kept even while ignored), the SIGINT 0.3 s after the start
+    waits for that handler, however slow the start on a loaded machine; without the block, one
+    that comes before the interpreter reaches the entry point's first line is lost
+    (doc/failure-behaviour.md, "Limits").
+    """
     log = open(tmp_path / 'node.log', 'w')
     proc = subprocess.Popen([executable_path(package, executable), '--ros-args', '-r',
                              f'__ns:=/{unique_namespace("ign")}'], stdout=log,
@@ -153,9 +156,11 @@ def test_sigterm_while_the_launcher_starts_its_nodes_leaves_no_traceback(tmp_pat
 
 @pytest.mark.timeout(600)
 def test_sigint_during_the_stop_after_the_run_gives_130_after_the_summary(tmp_path):
-    """The run ends at its time limit; once the vehicle has exited (the launcher is
-    stopping the chain and the recorder, then drains), SIGINT: the summary still comes,
-    then exit 130."""
+    """A SIGINT during the drain still gives the summary, then exit 130.
+
+    The run ends at its time limit; once the vehicle has exited (the launcher is stopping the
+    chain and the recorder, then drains), SIGINT: the summary still comes, then exit 130.
+    """
     launcher = _bringup(tmp_path, '--clock', 'lockstep', '--time-limit', '20', '--json',
                         '--quiet', '--record', str(tmp_path / 'bag'))
     run_dir = tmp_path / 'run'

@@ -2,19 +2,18 @@
 import json
 import math
 
+from geometry_msgs.msg import WrenchStamped
 import matplotlib.image
+from nav_msgs.msg import Odometry, Path as PathMsg
 import numpy as np
 import pytest
-from geometry_msgs.msg import WrenchStamped
-from nav_msgs.msg import Odometry, Path as PathMsg
 from rclpy.serialization import serialize_message
-
 from robcutt_bringup.analysis.metrics import summarize
 from robcutt_bringup.recording.bag_writer import BagWriter
 from robcutt_bringup.report import cli
-from robcutt_bringup.report.extract import Series, find_topic, helix_from_msg, load_run
+from robcutt_bringup.report.extract import find_topic, helix_from_msg, load_run, Series
 from robcutt_common import topics
-from robcutt_guidance.helix import LEFT_HANDED, generate_helix
+from robcutt_guidance.helix import generate_helix, LEFT_HANDED
 from robcutt_msgs.msg import FinCommand, GuidanceSetpoint, HelicalPath
 from robcutt_ros import qos
 
@@ -31,7 +30,7 @@ def stamp(msg, ns: int):
 
 
 def synthetic_run():
-    """A vehicle that starts off the helix (paper experiment 2) and converges onto it."""
+    """Synthesize the run of a vehicle that starts off the helix (experiment 2) and converges."""
     res = generate_helix((0.806, 1.138, 0.140), (2.3, 0.9, 0.6), (2.3, 2.0), 1.1, 2,
                          LEFT_HANDED)
     helix = res.helix
@@ -180,7 +179,7 @@ def _chunks(data: bytes) -> list:
 
 
 def _corrupted_copy(bag, tmp_path, name: str, mutate):
-    """A copy of the bag folder whose .mcap file is ``mutate(bytes, first chunk offset)``."""
+    """Copy the bag folder; its .mcap file is ``mutate(bytes, first chunk offset)``."""
     import shutil
     out = tmp_path / name
     shutil.copytree(bag, out)
@@ -209,8 +208,11 @@ def _huge_size(data: bytes, chunk: int) -> bytes:
 
 @pytest.mark.parametrize('mutate', [_flip_compressed, _huge_size], ids=['zstd', 'size'])
 def test_a_corrupt_chunk_is_one_line_and_exit_2(bag, tmp_path, capsys, mutate):
-    """A chunk the decompressor refuses (ZstdError) or whose size overflows (the
-    OverflowError of issue 22): a one-line reason naming the bag, never a traceback."""
+    """A corrupt chunk is one line naming the bag and exit 2.
+
+    A chunk the decompressor refuses (ZstdError) or whose size overflows (the OverflowError of
+    issue 22): a one-line reason naming the bag, never a traceback.
+    """
     broken = _corrupted_copy(bag, tmp_path, 'broken', mutate)
     assert cli.main([str(broken), '--out', str(tmp_path / 'o')]) == 2
     err = capsys.readouterr().err

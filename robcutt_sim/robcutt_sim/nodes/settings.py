@@ -2,14 +2,15 @@
 
 Here, not in the node, so that ``simulate`` and ``bringup`` check a scenario's
 ``vehicle.node.*`` values before anything starts (``closed_loop.check_parameters``)
-without importing rclpy.
+without importing rclpy. Their values: the ``node`` block of ``config/vehicle.yaml``.
 """
 from __future__ import annotations
 
 import dataclasses
 
 from robcutt_common import topics
-from robcutt_common.spec import param, validate
+from robcutt_common.param_files import package_defaults
+from robcutt_common.spec import NODE_KEY, required, validate
 
 REALTIME, LOCKSTEP = 'realtime', 'lockstep'
 # the output topics, by the names node.wait_for_subscribers knows them
@@ -20,44 +21,55 @@ OUTPUTS = (topics.POSE, topics.ODOMETRY, topics.GROUND_TRUTH, topics.APPLIED_WRE
 class VehicleNodeSettings:
     """Adapter settings of the vehicle node (parameters ``node.*``)."""
 
-    seed: int = param(1, 'seed of the disturbance and tracking-noise streams', min=0,
-                      max=2 ** 32 - 1)
-    clock_mode: str = param(REALTIME, 'realtime: wall-clock 20 Hz; lockstep: publish /clock '
-                            'and step when the fin command arrives', choices=(REALTIME, LOCKSTEP))
-    lockstep_timeout: float = param(2.0, 'lockstep: wall time to wait for the fin command of a '
-                                    'step before stepping anyway', 's', min=0.0,
-                                    min_exclusive=True, max=600.0)
-    startup_timeout: float = param(60.0, 'lockstep: wall time to wait for the graph to answer '
-                                   'the first pose', 's', min=0.0, min_exclusive=True,
-                                   max=3600.0)
-    resend_period: float = param(0.2, 'lockstep: wall period of re-sending the first pose',
-                                 's', min=0.0, min_exclusive=True, max=10.0)
-    max_steps: int = param(0, 'stop after this many steps (0: run until shut down)', min=0)
-    stop_at_target: bool = param(False, 'lockstep: wait for the guidance setpoint of each '
-                                 'pose too; after the step whose setpoint says target_reached '
-                                 'hold (no more steps) until shut down')
-    time_limit: float = param(0.0, 'lockstep: the state at this sim time is the last one; '
-                              'hold after its answer (0: no limit)', 's', min=0.0,
-                              max=86400.0)
-    fin_command_publishers: str = param('fin_allocation', 'comma-separated names of the '
-                                        'nodes whose fin_command the driver applies (in this '
-                                        "node's namespace, or /ns/name); '' = any publisher")
-    on_foreign_publisher: str = param('ignore', 'while another node publishes fin_command: '
-                                      'ignore = drop its commands (by publisher GID) and '
-                                      'follow the allowed publisher; safe = apply the safe '
-                                      'command', choices=('ignore', 'safe'))
-    wait_for_subscribers: str = param('', 'comma-separated names of nodes (e.g. a recorder) '
-                                      'that must subscribe to every vehicle output before '
-                                      'the first step, so they miss nothing; NAME:OUTPUT'
-                                      '[+OUTPUT...] waits only for those outputs (pose, '
-                                      "odometry, ground_truth, applied_wrench) ('' = none)")
-    applied_wrench_decimation: int = param(1, 'publish applied_wrench (diagnostics only) at '
-                                           'every n-th step, and only while somebody '
-                                           'subscribes (1 = every step)', 'steps', min=1)
+    seed: int = required('seed of the disturbance and tracking-noise streams', min=0,
+                         max=2 ** 32 - 1, kind=int)
+    clock_mode: str = required('realtime: wall-clock 20 Hz; lockstep: publish /clock '
+                               'and step when the fin command arrives',
+                               choices=(REALTIME, LOCKSTEP), kind=str)
+    lockstep_timeout: float = required('lockstep: wall time to wait for the fin command of a '
+                                       'step before stepping anyway', 's', min=0.0,
+                                       min_exclusive=True, max=600.0)
+    startup_timeout: float = required('lockstep: wall time to wait for the graph to answer '
+                                      'the first pose', 's', min=0.0, min_exclusive=True,
+                                      max=3600.0)
+    resend_period: float = required('lockstep: wall period of re-sending the first pose',
+                                    's', min=0.0, min_exclusive=True, max=10.0)
+    max_steps: int = required('stop after this many steps (0: run until shut down)', min=0,
+                              kind=int)
+    stop_at_target: bool = required('lockstep: wait for the guidance setpoint of each '
+                                    'pose too; after the step whose setpoint says target_reached '
+                                    'hold (no more steps) until shut down', kind=bool)
+    time_limit: float = required('lockstep: the state at this sim time is the last one; '
+                                 'hold after its answer (0: no limit)', 's', min=0.0,
+                                 max=86400.0)
+    fin_command_publishers: str = required('comma-separated names of the '
+                                           'nodes whose fin_command the driver applies (in this '
+                                           "node's namespace, or /ns/name); '' = any publisher",
+                                           kind=str)
+    on_foreign_publisher: str = required('while another node publishes fin_command: '
+                                         'ignore = drop its commands (by publisher GID) and '
+                                         'follow the allowed publisher; safe = apply the safe '
+                                         'command', choices=('ignore', 'safe'), kind=str)
+    wait_for_subscribers: str = required('comma-separated names of nodes (e.g. a recorder) '
+                                         'that must subscribe to every vehicle output before '
+                                         'the first step, so they miss nothing; NAME:OUTPUT'
+                                         '[+OUTPUT...] waits only for those outputs (pose, '
+                                         "odometry, ground_truth, applied_wrench) ('' = none)",
+                                         kind=str)
+    applied_wrench_decimation: int = required('publish applied_wrench (diagnostics only) at '
+                                              'every n-th step, and only while somebody '
+                                              'subscribes (1 = every step)', 'steps', min=1,
+                                              kind=int)
 
     def __post_init__(self):
         validate(self)
         waited_subscribers(self.wait_for_subscribers, OUTPUTS)
+
+
+def node_settings_defaults(**changes) -> VehicleNodeSettings:
+    """Return the ``node.*`` settings of ``config/vehicle.yaml``, with ``changes``."""
+    settings = package_defaults(VehicleNodeSettings, 'robcutt_sim', 'vehicle', NODE_KEY)
+    return dataclasses.replace(settings, **changes)
 
 
 def waited_subscribers(spec: str, outputs) -> list:

@@ -68,8 +68,10 @@ from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.message_source import node_path, PublisherGuard, resolve_node
 from robcutt_ros.node_main import arm_stop_deadline, run_node
 from robcutt_ros.ros_params import log_summary, ParameterBinding
-from robcutt_sim.nodes.settings import (LOCKSTEP, OUTPUTS, REALTIME,  # noqa: F401
-                                        VehicleNodeSettings, waited_subscribers)
+from robcutt_sim.defaults import vehicle_defaults
+from robcutt_sim.nodes.settings import (LOCKSTEP, node_settings_defaults,  # noqa: F401
+                                        OUTPUTS, REALTIME, VehicleNodeSettings,
+                                        waited_subscribers)
 from robcutt_sim.vehicle import SimulatedVehicle, VehicleParams
 from robcutt_sim.watchdog import select_command
 from rosgraph_msgs.msg import Clock
@@ -109,8 +111,9 @@ class VehicleNode(ManagedNode):
         self.get_logger().info('inactive: the fins hold the safe command')
 
     def configure(self) -> None:
-        self._params = ParameterBinding(self, VehicleParams).value
-        self.settings = ParameterBinding(self, VehicleNodeSettings, prefix='node.').value
+        self._params = ParameterBinding(self, VehicleParams, defaults=vehicle_defaults()).value
+        self.settings = ParameterBinding(self, VehicleNodeSettings, prefix='node.',
+                                         defaults=node_settings_defaults()).value
         log_summary(self, 'vehicle parameters', self._params)
         log_summary(self, 'vehicle node settings', self.settings)
         self.vehicle = SimulatedVehicle(self._params, self.settings.seed)
