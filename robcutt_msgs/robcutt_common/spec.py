@@ -19,6 +19,8 @@ import dataclasses
 import math
 from typing import Any, Mapping, Sequence
 
+from robcutt_common.help_text import short
+
 
 def _metadata(description: str, unit: str, lo, hi, min_exclusive: bool, choices,
               read_only: bool, **extra) -> dict:
@@ -114,15 +116,17 @@ def field_doc(f: dataclasses.Field) -> str:
 
 
 def _check_scalar(owner: str, name: str, value: Any, meta: Mapping[str, Any]) -> None:
+    if isinstance(value, str) and (meta.get('min') is not None or meta.get('max') is not None):
+        raise ValueError(f'{owner}.{name} = {short(value)}: must be a number')
     if isinstance(value, bool) or isinstance(value, str):
         choices = meta.get('choices')
         if choices and value not in choices:
-            raise ValueError(f'{owner}.{name} = {value!r}: must be one of {list(choices)}')
+            raise ValueError(f'{owner}.{name} = {short(value)}: must be one of {list(choices)}')
         return
     if not isinstance(value, (int, float)):
-        raise ValueError(f'{owner}.{name} = {value!r}: must be a number')
+        raise ValueError(f'{owner}.{name} = {short(value)}: must be a number')
     if not math.isfinite(value):
-        raise ValueError(f'{owner}.{name} = {value!r}: must be finite')
+        raise ValueError(f'{owner}.{name} = {short(value)}: must be finite')
     unit = f' {meta["unit"]}' if meta.get('unit') else ''
     lo, hi = meta.get('min'), meta.get('max')
     if lo is not None:
@@ -182,28 +186,38 @@ def _length(f: dataclasses.Field) -> int | None:
     return None
 
 
+def _is_text_list(f: dataclasses.Field) -> bool:
+    """Return True for a tuple field whose code default is a list of strings."""
+    default = f.default_factory() if f.default_factory is not dataclasses.MISSING else ()
+    return bool(default) and all(isinstance(v, str) for v in default)
+
+
 def _coerce(f: dataclasses.Field, value: Any, owner: str) -> Any:
     kind = field_kind(f)
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
     if kind is bool:
         if not isinstance(value, bool):
-            raise ValueError(f'{owner}.{f.name} = {value!r}: must be true or false')
+            raise ValueError(f'{owner}.{f.name} = {short(value)}: must be true or false')
         return value
     if kind is float:
         if not number:
-            raise ValueError(f'{owner}.{f.name} = {value!r}: must be a number')
+            raise ValueError(f'{owner}.{f.name} = {short(value)}: must be a number')
         return float(value)
     if kind is int:
         if isinstance(value, float) and value.is_integer():
             return int(value)
         if not isinstance(value, int) or isinstance(value, bool):
-            raise ValueError(f'{owner}.{f.name} = {value!r}: must be an integer')
+            raise ValueError(f'{owner}.{f.name} = {short(value)}: must be an integer')
     if kind is tuple:
         if not isinstance(value, (list, tuple)):
-            raise ValueError(f'{owner}.{f.name} = {value!r}: must be a list')
+            raise ValueError(f'{owner}.{f.name} = {short(value)}: must be a list')
         length = _length(f)
         if length is not None and len(value) != length:
-            raise ValueError(f'{owner}.{f.name} = {value!r}: must have {length} elements')
+            raise ValueError(f'{owner}.{f.name} = {short(value)}: must have {length} elements')
+        for i, v in enumerate(value):          # every robcutt list is of numbers
+            if _is_text_list(f) or (isinstance(v, (int, float)) and not isinstance(v, bool)):
+                continue
+            raise ValueError(f'{owner}.{f.name}[{i}] = {short(v)}: must be a number')
         return tuple(float(v) if isinstance(v, int) and not isinstance(v, bool) else v
                      for v in value)
     return value

@@ -162,16 +162,30 @@ class ParameterBinding:
         self._node.remove_post_set_parameters_callback(self._post_set)
 
     def _reason(self, name: str, given: Any) -> str:
-        """Why override ``given`` of ``name`` was refused, in the dataclass' words."""
+        """One line naming parameter ``name``: the override ``given`` and why it was refused.
+
+        In the dataclass' words where it refuses the value too; an integer given for a
+        double (``-p b0:=2``) is named as such, with the spelling that works.
+        """
+        full, default = self._prefix + name, self._defaults[name]
         flat = dict(self._defaults)
         flat[name] = given
+        why = None
         try:
             from_mapping(self._cls, unflatten(flat))
         except (ValueError, TypeError) as exc:
-            return str(exc)
-        kind = type(self._defaults[name]).__name__
-        return (f'{self._cls.__name__}.{name} = {given!r}: refused by its descriptor '
-                f'(a {kind} parameter: {field_doc(self._fields[name])})')
+            why = str(exc)
+        head = f'parameter {full} = {_short(given)}'
+        if type(given) is not type(default):
+            kind = {'float': 'a double', 'int': 'an integer', 'bool': 'true or false',
+                    'str': 'a string'}.get(type(default).__name__, type(default).__name__)
+            hint = (f' (write {float(given)!r})' if isinstance(default, float) and
+                    isinstance(given, int) and not isinstance(given, bool) else '')
+            return f'{head}: must be {kind}{hint}' + (f'; {why}' if why else '')
+        if why:
+            return f'{head}: {why}'
+        return (f'{head}: refused by its descriptor (a {type(default).__name__} parameter: '
+                f'{field_doc(self._fields[name])})')
 
     def _forget_refused(self, params) -> None:
         """Forget a refused override set again (``ros2 param set``): configure reads it."""

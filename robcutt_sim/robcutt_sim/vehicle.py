@@ -26,7 +26,8 @@ import math
 import os
 
 import numpy as np
-from robcutt_common.control_rate import CONTROL_PERIOD, STALE_PERIODS, STALE_TIMEOUT
+from robcutt_common.control_rate import (CONTROL_PERIOD, STALE_PERIODS, STALE_TIMEOUT,
+                                         TIMEOUT_MAX)
 from robcutt_common.fin import FinSetpoint
 from robcutt_common.param_files import node_parameters
 from robcutt_common.spec import (algorithm_parameters, from_mapping, nested, param, required,
@@ -53,7 +54,7 @@ class VehicleParams:
     work_volume: WorkVolumeParams = nested(WorkVolumeParams)
     period: float = param(CONTROL_PERIOD, "control period h (Sec. VI; the scenario's, fixed "
                           'at start)', 's', min=0.0, min_exclusive=True, read_only=True)
-    substeps: int = required('fixed RK4 sub-steps per period', '', min=1, kind=int)
+    substeps: int = required('fixed RK4 sub-steps per period', '', min=1, max=1000, kind=int)
     initial_pose: tuple = required('initial (x, y, z, psi) (Sec. VI, experiment 1)',
                                    'm, m, m, rad', kind=tuple, length=4)
     initial_velocity: tuple = required('initial body velocity (u, v, w, r)',
@@ -61,7 +62,7 @@ class VehicleParams:
     command_timeout: float = param(STALE_TIMEOUT, 'a fin command older than this '
                                    f'({STALE_PERIODS} periods) is '
                                    'replaced by the safe command (robcutt_sim.watchdog)', 's',
-                                   min=0.0, min_exclusive=True)
+                                   min=0.0, min_exclusive=True, max=TIMEOUT_MAX)
 
     def __post_init__(self):
         validate(self)

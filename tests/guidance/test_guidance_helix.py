@@ -61,7 +61,7 @@ def test_target_in_start_direction():
     ({'radius': -1.0}, r'radius .*> 0'),
     ({'radius': float('nan')}, r'radius .*finite'),
     ({'turns': 1.5}, r'turns .*integer'),
-    ({'turns': -1}, r'turns .*>= 0'),
+    ({'turns': -1}, r'turns .*must be in \[0, 100\]'),
     ({'turns': True}, r'turns .*integer'),
     ({'start': (float('nan'), 1.0, 0.0)}, r'start .*finite'),
     ({'target': (2.3, 0.9, float('inf'))}, r'target .*finite'),

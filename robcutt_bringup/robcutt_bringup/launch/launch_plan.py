@@ -27,15 +27,10 @@ from robcutt_guidance.mission import LandingRule
 from robcutt_ros import time_source
 import yaml
 
-# topic -> the one node that publishes it; another publisher is an ERROR (the vehicle's
-# fin driver itself drops fin commands from any other node, see vehicle_node)
-EXPECTED_PUBLISHERS = {
-    topics.POSE: 'vehicle', topics.ODOMETRY: 'vehicle', topics.GROUND_TRUTH: 'vehicle',
-    topics.APPLIED_WRENCH: 'vehicle', topics.SETPOINT: 'guidance',
-    topics.SURGE_EFFORT: 'surge_controller', topics.HEADING_EFFORT: 'heading_controller',
-    topics.DEPTH_EFFORT: 'depth_controller', topics.WRENCH: 'fin_allocation',
-    topics.FIN_COMMAND: 'fin_allocation', topics.STEP_RECORD: 'vehicle',
-}
+# topic -> the one node that publishes it; another publisher is an ERROR (the nodes that
+# take these topics drop its messages themselves: robcutt_common.topics.PUBLISHERS; the
+# launcher's monitor takes step_record, the vehicle's)
+EXPECTED_PUBLISHERS = {**topics.PUBLISHERS, topics.STEP_RECORD: 'vehicle'}
 
 
 def _dump_params(path: str, params: dict) -> str:

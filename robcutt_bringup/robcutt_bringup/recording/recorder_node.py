@@ -60,6 +60,8 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 from robcutt_bringup.recording import msgdef
 from robcutt_bringup.recording.bag_writer import BagWriter, DEFAULT_CHUNK_SIZE
 from robcutt_bringup.recording.sim_stamps import SimClockStamper
+from robcutt_common import stop_signals
+from robcutt_common.output_paths import check_new_folder
 from robcutt_ros.message_source import SourcedSubscription
 from robcutt_ros.node_main import command_line, dump_stacks_on_sigusr1, run_session
 
@@ -179,8 +181,9 @@ class Recorder(Node):
     def __init__(self, node_name: str = 'recorder', **node_kwargs):
         super().__init__(node_name, **node_kwargs)
         self.params = self._declare_parameters()
-        self.bag = BagWriter(self.params.output or default_output(),
-                             chunk_size=self.params.chunk_size).open()
+        output = self.params.output or default_output()
+        check_new_folder(output, 'output')      # probed: a ValueError naming it, exit 2
+        self.bag = BagWriter(output, chunk_size=self.params.chunk_size).open()
         self._explicit = tuple(self.resolve_topic_name(t) for t in self.params.topics)
         self._subscriptions_by_topic: dict = {}
         self._skipped: dict = {}      # topic -> reason, reported once
@@ -410,6 +413,8 @@ def main(args=None) -> int:
             node.drain(executor)
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    if stop_signals.received() is not None:   # noted since the entry point's first line
+        stop.set()
     try:        # the session destroys the node, which closes the bag
         # no stop deadline: the bag is finished whatever the drain takes (the launcher
         # bounds it with RECORDER_STOP_TIMEOUT)
