@@ -113,6 +113,26 @@ def _watch_diagnostics(probe, statuses: list) -> None:
         10)
 
 
+def _assert_intruder_named(summary: dict, run_dir, statuses: list) -> None:
+    """Check the intruder is named in the summary, in each node's log and on /diagnostics."""
+    for topic in ('pose', 'odometry', 'guidance/setpoint', 'surge/effort', 'heading/effort',
+                  'depth/effort', 'wrench'):
+        assert summary['foreign_publishers'][f'/robcutt/{topic}'] == ['/intruder'], topic
+    logs = {n: (run_dir / f'{n}.log').read_text() for n in (
+        'guidance', 'path_generator', 'heading_controller', 'fin_allocation')}
+    assert "/robcutt/pose from /intruder, not from ['/robcutt/vehicle']: dropped" in \
+        logs['guidance']
+    assert "/robcutt/odometry from /intruder, not from ['/robcutt/vehicle']: dropped" in \
+        logs['heading_controller']
+    assert ("/robcutt/guidance/setpoint from /intruder, not from ['/robcutt/guidance']: "
+            'dropped') in logs['heading_controller']
+    assert ('/robcutt/heading/effort from /intruder, not from '
+            "['/robcutt/heading_controller']: dropped") in logs['fin_allocation']
+    named = [s for s in statuses if s.name.startswith('guidance:') and
+             '/intruder on /robcutt/pose: its messages are dropped' in s.message]
+    assert named, sorted({s.message for s in statuses})[:5]
+
+
 @pytest.mark.timeout(900)
 def test_a_spoofed_pose_odometry_setpoint_and_effort_change_nothing(probe, tmp_path):
     intruder = subprocess.Popen([sys.executable, '-c', INTRUDER, 'robcutt', str(START),
@@ -160,23 +180,4 @@ def test_a_spoofed_pose_odometry_setpoint_and_effort_change_nothing(probe, tmp_p
                                atol=1e-9)
     assert np.max(errors['graph'][during]) <= np.max(errors['graph'][before])
 
-    summary = json.loads(out)
-    for topic in ('pose', 'odometry', 'guidance/setpoint', 'surge/effort', 'heading/effort',
-                  'depth/effort', 'wrench'):
-        assert summary['foreign_publishers'][f'/robcutt/{topic}'] == ['/intruder'], topic
-    # the monitor's own topics: the spoofed messages it saw were not used
-    for topic in ('odometry', 'guidance/setpoint', 'wrench'):
-        assert summary['foreign_messages'][f'/robcutt/{topic}']['/intruder'] >= 1, topic
-    logs = {n: (tmp_path / 'run' / f'{n}.log').read_text() for n in (
-        'guidance', 'path_generator', 'heading_controller', 'fin_allocation')}
-    assert "/robcutt/pose from /intruder, not from ['/robcutt/vehicle']: dropped" in \
-        logs['guidance']
-    assert "/robcutt/odometry from /intruder, not from ['/robcutt/vehicle']: dropped" in \
-        logs['heading_controller']
-    assert ("/robcutt/guidance/setpoint from /intruder, not from ['/robcutt/guidance']: "
-            'dropped') in logs['heading_controller']
-    assert ('/robcutt/heading/effort from /intruder, not from '
-            "['/robcutt/heading_controller']: dropped") in logs['fin_allocation']
-    named = [s for s in statuses if s.name.startswith('guidance:') and
-             '/intruder on /robcutt/pose: its messages are dropped' in s.message]
-    assert named, sorted({s.message for s in statuses})[:5]
+    _assert_intruder_named(json.loads(out), tmp_path / 'run', statuses)

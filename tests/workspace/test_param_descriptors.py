@@ -134,7 +134,7 @@ def test_the_ranges_are_enforced_and_the_edge_of_an_open_bound_by_the_dataclass(
 @pytest.mark.parametrize('override, reason', [
     (-0.3, r'LosParams.lookahead = -0.3 m: must be > 0.0 m'),
     ('far', r'LosParams.lookahead = .far.: must be a number'),
-    (1, r'LosParams.lookahead = 1: refused by its descriptor \(a float parameter'),
+    (1, r'parameter lookahead = 1: must be a double \(write 1.0\)'),
 ], ids=['out-of-range', 'string', 'integer'])
 def test_an_override_the_descriptor_refuses_fails_start_in_the_dataclass_words(
         context, override, reason):
@@ -163,7 +163,7 @@ def test_every_parameter_is_declared_at_construction_and_configure_adds_none(con
     before = sorted(node.get_parameters_by_prefix(''))
     assert {'lookahead', 'approach', 'integral.gain', 'node.stale_timeout',
             'node.time_source', 'autostart'} <= set(before)
-    assert len(before) == 4 + 22 + 1           # rclpy's and the lifecycle's, guidance.yaml, node.*
+    assert len(before) == 4 + 22 + 2    # rclpy's and the lifecycle's, guidance.yaml, node.*: 2
     node.trigger_configure()
     after = sorted(node.get_parameters_by_prefix(''))
     assert node.lifecycle_state == 'inactive' and after == before
