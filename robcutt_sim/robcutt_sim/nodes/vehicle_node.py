@@ -337,7 +337,9 @@ class VehicleNode(ManagedNode):
         self.pub_wrench.publish(wrench)
 
     def outputs(self) -> dict:
-        """Return the output publishers by their names in :data:`OUTPUTS`."""
+        """Return the output publishers by their names in :data:`OUTPUTS` ({} unconfigured)."""
+        if getattr(self, 'pub_pose', None) is None:     # made in configure
+            return {}
         pubs = dict(zip(OUTPUTS, (self.pub_pose, self.pub_odom, self.pub_truth,
                                   self.pub_wrench)))
         if self.step_log is not None:
