@@ -2,7 +2,9 @@
 
 A node fills a :class:`Health` with what it knows (lifecycle state, age of its newest
 input, safe mode, drops, restarts, its own key values) and :func:`status` turns it into
-a level, a message and the key values of one ``diagnostic_msgs/DiagnosticStatus``:
+a level, a message and the key values of one ``diagnostic_msgs/DiagnosticStatus``, named
+``"<node name>: <task>"`` with the hardware id ``robcutt`` (the ``diagnostic_updater``
+conventions, by which rqt_robot_monitor and Foxglove group them):
 
 * ERROR: stale input on a node that acts on it, the node in its safe mode while active,
   a second node publishing on an input that must have one (``topics.SINGLE_PUBLISHER``;
@@ -10,9 +12,6 @@ a level, a message and the key values of one ``diagnostic_msgs/DiagnosticStatus`
 * WARN: not active; active but no input yet; stale input on a node that only watches
   it; saturated more than ``SATURATION_WARN`` of ``SATURATION_WINDOW``; mission on hold;
 * OK otherwise.
-
-The status name follows the ``diagnostic_updater`` convention ``"<node name>: <task>"``
-and the hardware id is ``robcutt``, so rqt_robot_monitor and Foxglove group them.
 """
 from __future__ import annotations
 

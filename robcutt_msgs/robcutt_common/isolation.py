@@ -1,16 +1,15 @@
 """Keep every robcutt run on its own DDS domain, discoverable on localhost only.
 
-Two runs on one machine must never hear each other (a test run and a launcher run,
-or two launcher runs). Each run claims a ``ROS_DOMAIN_ID`` by holding an exclusive
-``flock`` on ``$TMPDIR/robcutt-ros-domain-<id>.lock`` for its lifetime; the kernel
-releases the lock when the process dies, so a crashed run frees its domain.
-Discovery is limited with ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` (Jazzy's
-replacement of ``ROS_LOCALHOST_ONLY``).
+Two runs on one machine must never hear each other (a test run and a launcher run, or two launcher
+runs). Each run claims a ``ROS_DOMAIN_ID`` by holding an exclusive ``flock`` on
+``$TMPDIR/robcutt-ros-domain-<id>.lock`` for its lifetime; the kernel releases the lock when the
+process dies, so a crashed run frees its domain. Discovery is limited with
+``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` (Jazzy's replacement of ``ROS_LOCALHOST_ONLY``).
 
-A run across hosts names its peers: discovery stays on localhost plus the listed
-hosts (``ROS_STATIC_PEERS``, Jazzy's improved dynamic discovery; one side listing the
-other is enough). Opening discovery to the whole subnet (``SUBNET``: anyone who can
-reach the multicast group and knows the domain ID) is a separate, explicit choice.
+A run across hosts names its peers: discovery stays on localhost plus the listed hosts
+(``ROS_STATIC_PEERS``, Jazzy's improved dynamic discovery; one side listing the other is enough).
+Opening discovery to the whole subnet (``SUBNET``: anyone who can reach the multicast group and
+knows the domain ID) is a separate, explicit choice.
 
 ROS-free: the environment must be set before ``rclpy.init``.
 """

@@ -1,44 +1,14 @@
 """The managed-node (``rclpy.lifecycle``) plumbing shared by every robcutt node.
 
-A robcutt node subclasses :class:`ManagedNode` and implements four hooks:
+A robcutt node subclasses :class:`ManagedNode`: it declares every parameter in ``__init__``
+(:meth:`ManagedNode.declare_parameter_set`), validates them and makes its publishers,
+subscriptions and timers in ``configure()``, computes only while active (``activate()``,
+``deactivate()``) and forgets its run in ``cleanup()``. The parameter ``autostart`` makes a
+node started by itself configure and activate at once. In every state the base publishes
+the node's ``/diagnostics`` once a second; it gives an event-driven node its "now"
+(:meth:`ManagedNode.now_ns`, :mod:`robcutt_ros.time_source`). No state is global.
 
-* ``__init__``: declare every parameter (:meth:`ManagedNode.declare_parameter_set`, as
-  nav2 declares them at construction), so ``ros2 param list`` shows them all in every
-  state;
-* ``configure()``: validate its parameters (``ParameterBinding.start``; an invalid value
-  raises ``ValueError``, the transition fails with the reason and the node stays
-  unconfigured), create its publishers, subscriptions and timers;
-* ``activate()`` / ``deactivate()``: start / stop computing. Subscription and timer
-  callbacks made during ``configure()`` only run while the node is active (unless made
-  with ``while_inactive``, for latched inputs that only update state, such as the helix
-  that arrives once), so an inactive node computes and publishes nothing;
-* ``cleanup()``: forget the state of the run. Everything ``configure()`` created is
-  destroyed afterwards, and the parameter callbacks are removed (the declared values
-  stay, so a second configure starts from them).
-
-``shutdown`` from any state deactivates (if active) and cleans up.
-
-Start-up: the parameter ``autostart`` (default true) makes a node started by itself
-(``ros2 run``) configure and activate at once, so it behaves as an ordinary node; the
-launcher starts every node with ``autostart:=false`` and drives the transitions
-over the ``lifecycle_msgs`` services (``robcutt_bringup.launch.lifecycle_driver``).
-
-Diagnostics: in every state, once a second of wall time (a steady-clock timer, so a
-paused simulation does not silence it), the node publishes one
-``diagnostic_msgs/DiagnosticArray`` on ``/diagnostics`` with the status of
-:func:`robcutt_common.diagnostics.status` on what ``health()`` reports.
-
-Time: a node whose class sets ``TIME_FROM_STAMPS`` (an event-driven node) declares
-``node.time_source`` (read-only; :mod:`robcutt_ros.time_source`): ``clock``, the node
-clock, or ``stamps``, the newest stamp of the inputs it notes (:meth:`note_input`). Its
-"now" is :meth:`ManagedNode.now_ns`, for the stale-input checks, :meth:`input_age` and
-the stamp of its diagnostics; a check for inputs gone stale is made with
-:meth:`ManagedNode.create_stale_watchdog`, a timer on the node clock or, in stamps mode,
-a call whenever the input stamps move the time forward. Every other node runs on its
-clock.
-
-No state is global: several managed nodes can be built in one process and spun on one
-executor.
+Details: doc/actions.md#the-base-class-lifecycle
 """
 from __future__ import annotations
 

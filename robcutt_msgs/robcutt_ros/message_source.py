@@ -1,18 +1,17 @@
 """Who sent a message: subscriptions that hand the publisher's GID to their callback.
 
-rclpy (Jazzy) gives a subscription callback the message info without the publisher's
-GID, although rmw takes it with every message (``rmw_message_info_t.publisher_gid``).
+rclpy (Jazzy) gives a subscription callback the message info without the publisher's GID, although
+rmw takes it with every message (``rmw_message_info_t.publisher_gid``).
 :class:`SourcedSubscription` takes the serialized message through rcl itself
 (``rcl_take_serialized_message``, via ctypes on rclpy's own subscription handle, which
-``robcutt_ros.rclpy_private`` holds: rclpy's private API lives there alone) and
-calls ``callback(msg, source)`` with a :class:`Source`: the publisher's GID and its
-sequence number. :class:`PublisherDirectory` maps a GID to the node that owns that
-publisher (from ``get_publishers_info_by_topic``, whose ``endpoint_gid`` is the same
-16 bytes with rmw_fastrtps): :class:`PublisherGuard`, the input guard of the fin driver
-and of every managed node's control-chain input (``robcutt_common.topics.GUARDED``),
-takes messages from the expected node only (what it cannot stop: ``doc/security.md``).
-The subscription is an rclpy ``Waitable``: the executor waits on it as on any
-subscription (checked with the ``SingleThreadedExecutor`` and rclpy's ``EventsExecutor``).
+``robcutt_ros.rclpy_private`` holds: rclpy's private API lives there alone) and calls
+``callback(msg, source)`` with a :class:`Source`: the publisher's GID and its sequence number.
+:class:`PublisherDirectory` maps a GID to the node that owns that publisher (from
+``get_publishers_info_by_topic``, whose ``endpoint_gid`` is the same 16 bytes with rmw_fastrtps):
+:class:`PublisherGuard`, the input guard of the fin driver and of every managed node's
+control-chain input (``robcutt_common.topics.GUARDED``), takes messages from the expected node only
+(what it cannot stop: ``doc/security.md``). The subscription is an rclpy ``Waitable``, waited on as
+any subscription (checked with the ``SingleThreadedExecutor`` and rclpy's ``EventsExecutor``).
 """
 from __future__ import annotations
 

@@ -1,49 +1,14 @@
 """The ``main()`` of every robcutt node: init, spin, clean shutdown, clear exit codes.
 
-* Ctrl-C / SIGTERM / external shutdown: exit 0 after destroying the node. From the
-  entry point's first line (:mod:`robcutt_common.stop_signals`) a signal is noted, so one
-  during the imports, the argument checks, ``rclpy.init`` or the node's construction and
-  start-up ends the node once it is built, without a traceback; rclpy's own handlers
-  (which wake the executor and shut the context down) are installed when the spin starts.
-* The launcher starts nodes so that they get SIGTERM when it dies.
-* A stop is bounded: once a node starts to stop (its spin has ended, or the vehicle's
-  handler took a signal), the process has ``STOP_DEADLINE`` to destroy its node and shut
-  rclpy down. Past it, it writes every thread's stack to stderr (its log under the
-  launcher) and exits 1 (``faulthandler.dump_traceback_later``), so a node whose launcher
-  died never lingers on a hung stop. The recorder has no such deadline: it drains and
-  closes its bag, which the launcher bounds with its own timeout.
-* ``kill -USR1 <pid>`` writes every thread's stack to stderr and the node goes on
-  (``faulthandler.register``): where a node that does not stop is stuck.
-* A ``ValueError``, an rclpy parameter or name error while building or starting the node
-  (an invalid parameter, a bad ``$ROBCUTT_EXECUTOR`` or ``$ROBCUTT_PROFILE``): logged as
-  fatal with its reason (the parameter named), exit 2. A ``ROS_DOMAIN_ID`` outside
-  0-232, a bad ``__ns``/``__node`` remap or a ``--params-file`` our YAML reader refuses:
-  one line, exit 2, before ``rclpy.init``.
-* Command line: ``--help`` prints the node's description, its parameters with the
-  values of ``share/<package>/config/<node>.yaml`` and the exit codes, and exits 0; any
-  other argument outside ``--ros-args ... [--]`` (a bad flag), or a malformed
-  ``--ros-args`` section, prints the usage and exits 2. Neither starts a node.
-* rclpy raises from a take that races with the shutdown of the context; once the
-  context is shutting down that is part of a clean stop, not a failure.
+Ctrl-C, SIGTERM or an external shutdown: exit 0 after destroying the node. An invalid
+parameter, argument, remap, domain id or ``--params-file``: one line, exit 2. A stop that
+outlasts ``STOP_DEADLINE``: every thread's stack on stderr, exit 1; ``kill -USR1 <pid>``
+writes the stacks and the node goes on. ``--help`` prints the node's description, its
+parameters and the exit codes. ``ROBCUTT_EXECUTOR`` picks the executor (``events``, the
+default, or ``single``); ``ROBCUTT_PROFILE=DIR`` runs the process under cProfile.
 
-Executor: ``ROBCUTT_EXECUTOR=events`` (default) uses rclpy's C++
-``rclpy.experimental.EventsExecutor``, ``single`` the ``SingleThreadedExecutor`` (what
-each costs: ``doc/performance.md``). The events executor dispatches each message
-without rebuilding a wait set in Python, which was most of a node's CPU at 20 Hz (see
-``bench_latency --micro``). Its ``spin()`` does not return on a signal (the C++ loop
-never runs the Python signal handlers), so nodes spin with ``spin_once`` in a loop: the
-handlers (Ctrl-C's KeyboardInterrupt, SIGTERM's shutdown) run between calls, at most
-``SPIN_SLICE`` after the signal. Its subscription callbacks take the message only (no
-``MessageInfo``); a callback that needs the message info uses
-``robcutt_ros.message_source.SourcedSubscription``, which works on both executors.
-
-Profiling (off by default): with ``ROBCUTT_PROFILE=DIR`` in the environment
-(``bringup --profile DIR`` sets it for every process it starts), the process runs under
-``cProfile`` from the node's construction to its stop, and writes ``DIR/<name>.prof``
-(``pstats``/``snakeviz`` format) on the shutdown path, right after the spin ends and
-before the node is destroyed, whichever way it ends (Ctrl-C, SIGTERM, a shutdown, an
-error). The file is written to a temporary name and renamed, so a reader never sees half
-of one. A restarted node writes ``DIR/<name>.<pid>.prof`` instead of overwriting.
+Details: doc/failure-behaviour.md#a-nodes-main-node_main,
+doc/performance.md#executor-and-profiling-node_main
 """
 from __future__ import annotations
 

@@ -6,13 +6,11 @@ rclpy 7.1 has no public way to do two things robcutt needs:
   subscription, its rcl pointer for ``rcl_take_serialized_message`` and its slot in the
   executor's wait set (:class:`RawSubscription`);
 * hold a FollowHelix goal EXECUTING with no coroutine waiting on the executor (the path
-  generator, which runs the execute callback once the mission ends): the goal handle's
-  state update without the callback ``ServerGoalHandle.execute`` schedules
-  (:func:`mark_executing`).
+  generator, which runs the execute callback once the mission ends): the goal handle's state
+  update without the callback ``ServerGoalHandle.execute`` schedules (:func:`mark_executing`).
 
-:data:`PRIVATE_NAMES` lists every private name used here;
-``tests/common/test_rclpy_private.py`` checks each against the installed rclpy, whose
-version it names (:data:`WRITTEN_FOR`).
+:data:`PRIVATE_NAMES` lists every private name used here; ``tests/common/test_rclpy_private.py``
+checks each against the installed rclpy, whose version it names (:data:`WRITTEN_FOR`).
 """
 from __future__ import annotations
 

@@ -1,29 +1,13 @@
 """Where an event-driven node takes "now" from: the node clock, or its input stamps.
 
-ROS-free. Parameter ``node.time_source`` of the nodes that compute on their inputs (the
-guidance, the three controllers, the allocation, the markers):
+ROS-free. Parameter ``node.time_source`` of the guidance, the three controllers, the
+allocation and the markers: ``clock`` (default), the node clock (wall time, or ``/clock``
+with ``use_sim_time``); ``stamps``, the newest header stamp of the inputs the node has
+received (:class:`StampClock`: it never goes back), so the node needs no ``/clock``. "Now"
+serves the stale-input checks, the reported input ages and the node's own stamps
+(``/diagnostics``).
 
-* ``clock`` (default): the node clock, ``get_clock().now()``: wall time, or the sim
-  time of ``/clock`` with ``use_sim_time``. What a node started by ``ros2 run`` and the
-  real-time graph use.
-* ``stamps``: the newest header stamp of the inputs the node has received
-  (:class:`StampClock`: it never goes back). The node then needs no ``/clock``
-  subscription: in lockstep the vehicle publishes sim time k*h in the stamp of every
-  pose and everything downstream carries the stamp of its pose, so the stamps *are* the
-  sim time. The launcher runs these nodes so in lockstep, and ``/clock`` reaches only
-  the nodes that need it.
-
-What "now" is used for: the stale-input checks (an input older than
-``node.stale_timeout`` at "now" makes the output safe), the reported input ages and the
-stamps of what the node stamps itself (``/diagnostics``).
-
-In stamps mode a stale input is one whose stamp lags the newest stamp the node has seen
-by more than the timeout, e.g. a setpoint that arrives for a pose five periods older
-than the newest odometry. A source that stops altogether stops the node's time with it:
-nothing downstream goes stale by the clock alone. That is what a lockstep graph needs
-(the vehicle does not step before the fin command of its pose, so the sim time does not
-run on without the chain), and in real time the ``clock`` source keeps the wall-clock
-checks.
+Details: doc/nodes-and-topics.md#time, doc/nodes-and-topics.md#stamps-as-time-time_source
 """
 from __future__ import annotations
 
