@@ -1,21 +1,13 @@
 """Deadlines of the control loop, counted where the fins are driven (ROS-free).
 
-The fin driver applies, at each step, the newest fin command (or the safe command of
-its watchdog, ``robcutt_sim.watchdog``). Two figures say whether the loop kept its
-deadlines:
-
-* a **late step**: a step made before the fin command answering its pose had arrived.
-  In real time the vehicle steps one period after it published the pose, so this is a
-  command that arrived more than one period after its pose; in lockstep it is a step
-  the vehicle made without its command (``node.lockstep_timeout``). A dropped or held
-  (frozen) tracking sample asks for no answer and is never late.
-* a **safe output from stale input**: a step whose fins got a safe command because an
-  input was stale: the watchdog found the newest command older than
-  ``command_timeout``, or the command is the allocation's safe one (its efforts were
-  stale or missing; it also sends it while a cancelled goal holds the mission).
-
-Why the fins got what they got is one of :data:`APPLIED`, the ``applied`` field of
+The fin driver applies, at each step, the newest fin command (or the safe command of its
+watchdog, ``robcutt_sim.watchdog``). Two figures say whether the loop kept its deadlines: a
+**late step** (a step made before the fin command answering its pose had arrived) and a
+**safe output from stale input** (a step whose fins got a safe command because an input was
+stale). Why the fins got what they got is one of :data:`APPLIED`, the ``applied`` field of
 ``robcutt_msgs/StepRecord``.
+
+Details: doc/performance.md#counted-at-the-fins-deadlines
 """
 from __future__ import annotations
 

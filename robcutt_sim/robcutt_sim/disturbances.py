@@ -1,21 +1,16 @@
 """Environmental disturbances of the simulated pool: tau_d of eq. (1) and a slow current.
 
 The paper (Sec. VI) tested in a 5 x 4 x 1.1 m indoor pool and blames reflected waves for the
-larger error on its second lap.  Models, per axis (surge, sway, heave, yaw):
+larger error on its second lap. Models, per axis (surge, sway, heave, yaw):
 
 * bias + first-order Gauss-Markov noise b' = -b/T_c + w, stationary std sigma, correlation time
-  T_c.  Discretised exactly: b_{k+1} = e^{-dt/T_c} b_k + sigma sqrt(1 - e^{-2 dt/T_c}) n_k,
-  n_k ~ N(0, 1); the process starts from its stationary distribution.
+  T_c, discretised exactly and started from its stationary distribution;
 * reflected-wave force a(t) sin(2 pi t / T_w + phi_axis), amplitude a(t) = min(a0 + g t, a_max)
   growing with run time, random phase phi_axis per axis;
-* a slow horizontal current of constant speed whose direction (earth frame, from +x toward +y,
-  the direction it flows toward) is a Gauss-Markov process about its mean.
+* a slow horizontal current of constant speed whose direction is a Gauss-Markov process about
+  its mean.
 
-Defaults (config/vehicle.yaml): biases and sigmas of small vehicles in a pool, T_c 10-30 s,
-a current up to 0.01 m/s; the wave numbers are estimates.  A positive heave bias
-means +z, i.e. the vehicle is slightly heavy and sinks.
-``enabled`` switches everything off (zero force, zero current); ``scale`` multiplies all forces
-and the current speed.
+Details: doc/calibration.md#disturbances-disturbances
 """
 from __future__ import annotations
 

@@ -1,27 +1,17 @@
 """4-DOF kinetic model of RobCutt-II: Sec. III-A, eq. (1), with the repaired C(nu).
 
-Frames (shared convention): earth frame x, y horizontal, z = depth positive down; psi measured
-from +x toward +y.  Body velocities nu = (u, v, w, r) [m/s, m/s, m/s, rad/s];
-generalised forces tau = (X, Y, Z, N) [N, N, N, N*m].
-
-Eq. (1)::
+Frames of doc/conventions.md (z = depth, positive down); nu = (u, v, w, r) [m/s, m/s, m/s,
+rad/s], tau = (X, Y, Z, N) [N, N, N, N*m]. Eq. (1)::
 
     x' = u cos(psi) - v sin(psi)        y' = u sin(psi) + v cos(psi)
     z' = w                              psi' = r
     M nu' = -C(nu) nu - D nu + tau + tau_d
 
-C(nu) is the skew-symmetric Coriolis/centripetal matrix of ERRATA.md (the printed one is
-garbled).  With a water current, the hydrodynamic terms act on the velocity relative to the
-water, nu_r = nu - nu_c (Fossen, *Handbook of Marine Craft Hydrodynamics and Motion Control*,
-2011, Ch. 8: relative-velocity equations of motion for an irrotational current), while the
-kinematics use the ground velocity nu::
+C(nu) is the skew-symmetric matrix of doc/errata.md. With a water current the hydrodynamic
+terms act on nu_r = nu - nu_c (Fossen, *Handbook of Marine Craft Hydrodynamics and Motion
+Control*, 2011, Ch. 8). State ``[x, y, z, psi, u, v, w, r]``; psi is not wrapped.
 
-    M nu_r' + C(nu_r) nu_r + D nu_r = tau + tau_d,     nu' = nu_r' + nu_c'
-
-nu_c = R(psi)^T V_c is the earth-frame current V_c = (V_x, V_y) seen in the body frame; for a
-current constant over one integration step its body-frame rate is nu_c' = (r v_c, -r u_c, 0, 0).
-
-The state vector is ``[x, y, z, psi, u, v, w, r]``; psi is integrated continuously (not wrapped).
+Details: doc/calibration.md#the-equations-of-motion-dynamics
 """
 from __future__ import annotations
 

@@ -1,30 +1,13 @@
 """Seeded fault injection for the simulated tracking system and pool.
 
 Models what a pool test of RobCutt-II meets beyond the nominal tracking errors of
-:mod:`robcutt_sim.tracking` (whose own ~1 % dropouts, noise and 75 ms latency stay as they are):
+:mod:`robcutt_sim.tracking`: dropped poses, extra latency, noise bursts, a frozen tracker
+(``hold`` or ``silent``) and a step in the current. Every fault is off at its default;
+:func:`any_active` tells whether a set injects anything. :class:`FaultInjector` draws from
+its own random stream, the same count of numbers every sample, so a run with faults off is
+bit for bit the run without this module.
 
-* **dropped poses**: each sample is lost with probability ``dropout_fraction`` (Bernoulli, so
-  the lost fraction over a run is ``dropout_fraction`` on average);
-* **extra latency**: the delivered pose is ``extra_latency`` older (a slow camera pipeline or
-  network); the stamp stays the delivery time, as for the nominal latency;
-* **noise bursts**: with probability ``noise_burst_probability`` per sample a burst of
-  ``noise_burst_duration`` starts, during which white Gaussian noise of
-  ``noise_burst_sigma_*`` is added to the pose (glare, partial occlusion of the markers); the
-  differenced velocities see it too;
-* **frozen tracker**: from ``freeze_start`` for ``freeze_duration`` the tracker delivers no new
-  sample. ``freeze_output = hold`` re-delivers its last sample unchanged, *stamp included*
-  (a driver re-publishing its last buffered frame: consumers see a stale stamp, which the
-  stamp checks downstream and the fin driver's watchdog turn into the safe command);
-  ``silent`` delivers nothing (a dead link). A tracker that re-stamps a frozen frame with new
-  stamps is not modelled: no stamp check can see it, it needs a content check downstream;
-* **current step**: from ``current_step_time`` on, the earth-frame current gets
-  ``current_step`` [m/s] added (a pump switched on in the pool).
-
-Every fault is off at its default; :func:`any_active` tells whether a set injects anything.
-Randomness comes from a generator owned by :class:`FaultInjector`, an independent stream
-(``SeedSequence(seed).spawn(3)[2]`` in :class:`robcutt_sim.vehicle.SimulatedVehicle`), which
-draws the same count of numbers every sample, so the faults never perturb the disturbance and
-tracking streams and a run with faults off is bit for bit the run without this module.
+Details: doc/failure-behaviour.md#injected-faults-faults
 """
 from __future__ import annotations
 

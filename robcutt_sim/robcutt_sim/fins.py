@@ -1,46 +1,17 @@
 """Ribbon-fin thrust and the fin driver of the simulated RobCutt-II (Sec. III-B inputs).
 
 The paper maps (F_L, F_R, A, phi, theta_B) to forces by fuzzy inference (Sec. III-B) and gives
-no plant model of the fins.  The simulator uses a quasi-steady blade-element model
-(doc/calibration.md gives each parameter's range and source), per fin
-i = L, R::
+no plant model of the fins. The simulator uses a quasi-steady blade-element model per fin
+i = L, R, with a first-order thrust lag::
 
-    n   = (N_r - 1) phi / (2 pi)            waves on the fin
-    lam = L_f / n                           wavelength [m]
-    V_i = F_i lam                           wave speed [m/s]
-    s_i = 1 - u / V_i                       slip
-    T_i = K_T (A / A_ref)^2 F_i|F_i| s_i|s_i|
+    n = (N_r - 1) phi / (2 pi),  lam = L_f / n,  T_i = K_T (A / A_ref)^2 q|q|,  q = F_i - u/lam
+    X = (T_L + T_R) cos(theta_B),  Z = +kappa_z (T_L + T_R) sin(theta_B),  N = y_f (T_L - T_R)
 
-Since F_i s_i = F_i - u/lam, T_i is evaluated as K_T (A/A_ref)^2 q|q| with q = F_i - u/lam,
-which has no division by V_i; a fin at rest (F_i = 0 exactly) gives T_i = 0.  (The limit of the
-formula for F_i -> 0 is a small braking force K_T (u/lam)^2, 0.004-0.009 N at 0.07 m/s; the
-drag of a still fin is taken as part of d11 instead.)
+z is positive down; the sign of Z is the paper's (Sec. VI). The driver enforces the
+actuator limits and replaces a non-finite command by the safe one. Parameters, ranges and
+sources: doc/calibration.md.
 
-Forces on the body (shared convention, z positive down)::
-
-    X = (T_L + T_R) cos(theta_B)
-    Z = +kappa_z (T_L + T_R) sin(theta_B)
-    N = y_f (T_L - T_R)
-
-The sign of Z is the paper's (Sec. VI: "when the deflection angle was greater than zero, a
-positive heave force was produced"), with +z = deeper.  The notes write Z = -kappa_z(...)sin
-theta_B in a z-up convention; both describe the same physics.  N > 0 (left fin stronger) turns
-the vehicle toward +psi.
-
-Assumptions (documented in config/vehicle.yaml too):
-
-* K_T is given at n = 1 and A = 30 deg; the amplitude dependence K_T (A/A_ref)^2 with
-  A_ref = 30 deg is an assumption (thrust ~ lateral fin velocity squared), and n enters only
-  through the wavelength (slip).
-* Thrust lag: first order on each fin's thrust, time constant ``thrust_lag`` (~ one fin
-  cycle), discretised exactly for a command held over the step.
-* Optional ripple at 2F on each fin's lagged thrust, ``T (1 + a cos(2 theta_i))`` with the
-  fin's wave phase theta_i; sampled once per driver step (default amplitude 0).
-* The driver enforces the actuator limits: |F| <= freq_max with rate limit freq_rate_max,
-  A clipped to [amplitude_min, amplitude_max], phi to [phase_min, phase_max], |theta_B| <=
-  deflection_max with slew limit deflection_rate_max.  A non-finite command is replaced by the
-  safe command (zero frequency, neutral deflection, present A and phi) and counted; the rate
-  limits still apply to it (the actuators cannot stop instantly).
+Details: doc/calibration.md#the-fin-model-and-driver-fins
 """
 from __future__ import annotations
 

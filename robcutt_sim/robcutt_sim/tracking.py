@@ -1,29 +1,15 @@
 """The global visual tracking system of Sec. VI, simulated.
 
 The paper measures the pose of RobCutt-II with an overhead camera system and derives the body
-velocities by differentiating the tracked positions, which makes them noisy (its Fig. 11).  The
-simulator reproduces that pipeline rather than handing out perfect velocities:
+velocities by differentiating the tracked positions, which makes them noisy (its Fig. 11). The
+simulator reproduces that pipeline: (1) latency, the pose of t - latency interpolated in the
+stored sub-step states and stamped with its delivery time t; (2) white Gaussian noise on x, y,
+z and psi; (3) dropouts; (4) velocities as the backward difference of the noisy positions,
+optionally low-passed, rotated into the body frame with the measured heading; (5) optional
+injected faults (:mod:`robcutt_sim.faults`). :func:`odometry_covariance` gives the
+covariances of that noise.
 
-1. **Latency**: the measurement delivered at control time t shows the true state at
-   t - latency, interpolated (cubic Hermite, on the poses and their kinematic rates) in
-   the stored history of integration sub-step states
-   (clamped to the oldest stored state at start-up).  ``Measurement.stamp`` is t, the time the
-   sample is *delivered*, as a driver without hardware time-stamps would stamp it; the age of
-   the pose is ``Measurement.latency``.
-2. **Noise**: white Gaussian noise sigma_xy on x and y, sigma_z on z, sigma_psi on psi; psi is
-   reported in [0, 2 pi).  Optional outliers (large xy jumps) are off by default.
-3. **Dropouts**: each sample is lost with probability ``dropout_probability`` (``measure``
-   returns None); optional bursts of lost samples are off by default.
-4. **Velocities**: plain backward difference of the noisy earth-frame positions and the
-   unwrapped noisy heading over the real time since the previous delivered sample (so a dropout
-   widens the gap), optionally low-passed by a first-order filter of time constant
-   ``velocity_filter_time_constant`` (0 disables it), then rotated into the body frame with
-   the measured heading: u = x' cos psi + y' sin psi, v = -x' sin psi + y' cos psi, w = z',
-   r = psi'.  Unfiltered, the std of u is about sqrt(2) sigma_xy / h; filtered, it follows
-   from the filter (``Measurement.rate_noise_gain``, :func:`odometry_covariance`).
-5. **Injected faults** (optional, :mod:`robcutt_sim.faults`): ``measure(t, faults)`` adds the
-   faults of that sample (extra dropouts, extra latency, burst noise, a frozen tracker) on top
-   of the above, after this object's own random draws, so its stream stays the same.
+Details: doc/conventions.md#the-simulated-tracker-tracking
 """
 from __future__ import annotations
 
