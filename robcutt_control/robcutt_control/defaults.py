@@ -1,19 +1,13 @@
 """The package's default parameters, read from its ``config/<node>.yaml``: the one place.
 
-Table I (each channel's ``delta``, ``h0``, ``omega_o``, ``b0``, ``kp``, ``kd``), the effort
-limits and the PID gains are written once, in ``config/<channel>_controller.yaml``;
-the allocation's settings in ``config/fin_allocation.yaml``. A node started without a
-``--params-file`` (``ros2 run robcutt_control heading_controller``) and the tests take
-their defaults from here, so no number of those files is repeated in code.
+Table I, the effort limits and the PID gains are written once, in
+``config/<channel>_controller.yaml``; the allocation's settings in
+``config/fin_allocation.yaml``. A node started without a ``--params-file`` and the tests take
+their defaults from here. Derived, not written: the allocation's input scales
+(:func:`input_scales`, the controllers' ``effort_max``) and its rate limits
+(:func:`rate_limits`, the fin driver's, from robcutt_sim's ``config/vehicle.yaml``).
 
-Derived, not written: the allocation's input scales (``surge_force_max``,
-``yaw_moment_max``, ``heave_force_max``) are the controllers' ``effort_max``
-(:func:`input_scales`): effort 1 on an input of the fuzzy allocation is the channel's
-effort limit (doc/conventions.md); its rate limits (``freq_rate_max``,
-``deflection_rate_max``) are the fin driver's, ``vehicle.fins`` of robcutt_sim's
-``config/vehicle.yaml`` (:func:`rate_limits`), so the commands never promise a rate the
-fins lack. The control period and the stale timeouts come from
-``robcutt_common.control_rate``.
+Details: doc/parameters.md#the-controls-defaults-defaults
 """
 from __future__ import annotations
 

@@ -1,20 +1,17 @@
 """LOS guidance for the helical path: Algorithm 2 and eqs. (6)-(10) (Sec. V-A).
 
-Per control period:
+Per control period (``update``, plain scalar math without numpy: deterministic and cheap):
 
 * alpha_total += alpha_cur (line 5), tracked by :class:`HelixProgress`;
-* the foresight point on the projection plane: the intersection of the virtual
-  circle (centre the vehicle, radius gamma) with the projection circle (eqs. 6-7);
-  of two intersections the one further forward along the helix; with none, the
-  circle point on the line from the axis through the vehicle that is closest to the
-  virtual circle (eqs. 8-9);
-* alpha_for, unwrapped by ``while alpha_for < alpha_total - pi/4: alpha_for += 2*pi``
-  (line 6, ERRATA.md) and clamped to ``[0, alpha + 2*pi*N]``: near the end the
-  foresight point is the helix end, which leads the vehicle onto the target;
-* z_d = z^H + alpha_for * h^H / (alpha + 2*pi*N) (line 9);
-* psi_d from eq. (10): the bearing from the vehicle to the foresight point.
-
-``update`` is plain scalar math (no numpy): it is deterministic and cheap.
+* the foresight point on the projection plane: the intersection of the virtual circle (centre
+  the vehicle, radius gamma) with the projection circle (eqs. 6-7); of two intersections the
+  one further forward along the helix; with none, the circle point on the line from the axis
+  through the vehicle that is closest to the virtual circle (eqs. 8-9);
+* alpha_for, unwrapped by ``while alpha_for < alpha_total - pi/4: alpha_for += 2*pi`` (line 6,
+  doc/errata.md) and clamped to ``[0, alpha + 2*pi*N]``: near the end the foresight point is
+  the helix end, which leads the vehicle onto the target;
+* z_d = z^H + alpha_for * h^H / (alpha + 2*pi*N) (line 9); psi_d from eq. (10): the bearing
+  from the vehicle to the foresight point.
 """
 from __future__ import annotations
 

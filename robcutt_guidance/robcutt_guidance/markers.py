@@ -2,18 +2,16 @@
 
 Builds the shapes that ``markers_node`` turns into ``visualization_msgs/MarkerArray``:
 
-* static, per helix (published latched): the helix of eq. (5) as a line strip, the
-  projection circle (radius R_h about the axis O^H) at the start depth z_s and at the
-  target depth, the target (the helix end) and the sphere of radius gamma_g around it
-  (the target counts as reached inside it);
-* per pose (published at the control rate): the vehicle as an arrow along its heading
-  psi, the desired heading psi_d of eq. (10) as a second arrow, the virtual
-  (look-ahead) circle of radius gamma centred on the vehicle (eqs. 6-7) and the
-  foresight point P_los on it.
+* static, per helix (published latched): the helix of eq. (5) as a line strip, the projection
+  circle (radius R_h about the axis O^H) at the start depth z_s and at the target depth, the
+  target (the helix end) and the sphere of radius gamma_g around it (the target counts as
+  reached inside it);
+* per pose (published at the control rate): the vehicle as an arrow along its heading psi, the
+  desired heading psi_d of eq. (10) as a second arrow, the virtual (look-ahead) circle of
+  radius gamma centred on the vehicle (eqs. 6-7) and the foresight point P_los on it.
 
-Coordinates are the earth frame of the messages (x, y horizontal, z = depth down),
-lengths in m, angles in rad from +x towards +y. Every shape is a plain frozen
-dataclass; nothing here imports rclpy or a message package.
+Earth frame of the messages (x, y horizontal, z = depth down), m, rad from +x towards +y.
+Every shape is a plain frozen dataclass; nothing here imports rclpy or a message package.
 """
 from __future__ import annotations
 

@@ -1,21 +1,13 @@
 """The fin command's rate limits: a command never asks more than the fins can do.
 
 The fuzzy allocation (Sec. III-B) maps each effort sample on its own, so its F_L, F_R and
-theta_B can step by more per period than the fin actuators follow (the README's "Failure
-behaviour" gives how often on paper_n1). ``FinRateLimiter`` limits the command at the fin
-driver's own rates (``freq_rate_max``, ``deflection_rate_max``), so that
+theta_B can step by more per period than the fin actuators follow. ``FinRateLimiter`` limits
+the command at the fin driver's own rates (``freq_rate_max``, ``deflection_rate_max``), so the
+command on ``fin_command`` is what the fins actually do, and after the safe command and at
+start-up it ramps up from the resting fins instead of stepping to the demand. The safe
+command itself is sent as it is; amplitude and phase pass through.
 
-* the command on ``fin_command`` is what the fins actually do. With the driver's rates
-  and one command a period the driver's own limit never acts, and the fins move as the
-  raw command would have moved them, except after a lost tracking sample (the fins hold
-  the limited command through the gap instead of moving on toward the raw one) and up
-  to rounding; the approach to the helix amplifies both, so landing times move, the
-  error after landing does not;
-* after the safe command (stale efforts, a controller that died and was restarted) and
-  at start-up, the command ramps up from the resting fins instead of stepping to the demand.
-
-The safe command itself is sent as it is: the fins slow down at their own rate. Amplitude
-and phase have no rate limit on the fins and pass through.
+Details: doc/failure-behaviour.md#the-fin-commands-rate-limits-rate_limit
 """
 from __future__ import annotations
 

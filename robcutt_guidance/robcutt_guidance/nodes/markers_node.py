@@ -1,20 +1,12 @@
 """``ros2 run robcutt_guidance markers``: RViz / Foxglove markers of the path following.
 
-Subscribes ``helical_path`` (transient local), ``pose`` and ``guidance/setpoint``;
-publishes ``visualization_msgs/MarkerArray``:
+Subscribes ``helical_path``, ``pose`` and ``guidance/setpoint``; publishes
+``visualization_msgs/MarkerArray`` on ``markers/path`` (latched, once per helix) and
+``markers/state`` (one per setpoint). The geometry is :mod:`robcutt_guidance.markers`; this
+node only fills the messages. ``DESCRIPTION`` below is its ``--help`` text (topics, frame,
+parameters).
 
-* ``markers/path`` (transient local, once per helix): the helix, the projection circle
-  at the start and end depths, the target and the gamma_g sphere;
-* ``markers/state`` (one per setpoint, so at the control rate): the vehicle arrow, the
-  desired-heading arrow, the look-ahead circle and the foresight point. The pose and the
-  setpoint are joined by stamp (the setpoint carries the stamp of its pose).
-
-The geometry is ``robcutt_guidance.markers``; this node only fills the messages. Frame:
-the messages' own ``header.frame_id`` (``world_ned``). Parameters: ``lookahead`` and
-``goal_tolerance`` (as the guidance's, read from guidance.yaml) and ``sample_spacing``
-(as the path generator's), and ``node.time_source`` (:mod:`robcutt_ros.time_source`):
-the stamp of its ``/diagnostics`` from the node clock (``clock``, default) or the newest
-pose or setpoint stamp (``stamps``, no ``/clock`` needed in lockstep).
+Details: doc/nodes-and-topics.md#the-markers-node-markers_node
 """
 from __future__ import annotations
 
@@ -35,6 +27,28 @@ from robcutt_ros.lifecycle import ManagedNode
 from robcutt_ros.node_main import command_line, run_node
 from robcutt_ros.ros_params import log_summary
 from visualization_msgs.msg import Marker, MarkerArray
+
+
+# The --help text.
+DESCRIPTION = """\
+``ros2 run robcutt_guidance markers``: RViz / Foxglove markers of the path following.
+
+Subscribes ``helical_path`` (transient local), ``pose`` and ``guidance/setpoint``;
+publishes ``visualization_msgs/MarkerArray``:
+
+* ``markers/path`` (transient local, once per helix): the helix, the projection circle
+  at the start and end depths, the target and the gamma_g sphere;
+* ``markers/state`` (one per setpoint, so at the control rate): the vehicle arrow, the
+  desired-heading arrow, the look-ahead circle and the foresight point. The pose and the
+  setpoint are joined by stamp (the setpoint carries the stamp of its pose).
+
+The geometry is ``robcutt_guidance.markers``; this node only fills the messages. Frame:
+the messages' own ``header.frame_id`` (``world_ned``). Parameters: ``lookahead`` and
+``goal_tolerance`` (as the guidance's, read from guidance.yaml) and ``sample_spacing``
+(as the path generator's), and ``node.time_source`` (:mod:`robcutt_ros.time_source`):
+the stamp of its ``/diagnostics`` from the node clock (``clock``, default) or the newest
+pose or setpoint stamp (``stamps``, no ``/clock`` needed in lockstep).
+"""
 
 _KINDS = {markers.LINE_STRIP: Marker.LINE_STRIP, markers.SPHERE: Marker.SPHERE,
           markers.ARROW: Marker.ARROW}
@@ -161,7 +175,7 @@ def parameters_help() -> str:
 
 
 def main(args=None) -> int:
-    code = command_line('markers', __doc__, args, parameters=parameters_help())
+    code = command_line('markers', DESCRIPTION, args, parameters=parameters_help())
     if code is not None:
         return code
     return run_node('markers', MarkersNode, args)
