@@ -1,36 +1,14 @@
 """Linear stability of the three ADRC channels on the simulated plant (Table I).
 
-Each channel of Fig. 6 is linearised about a steady operating point and closed as a
-discrete loop at the control period h, in the order the code runs it:
+Each channel of Fig. 6 is linearised about a steady operating point and closed as a discrete
+loop at the control period h: the plant of eq. (1) decoupled as eqs. 11, 16 and 21 with the
+fins' thrust lag and a zero-order hold, the tracking latency and (surge) velocity pipeline,
+the ESO of eq. (15) or (20) and the laws (12)/(14), (17)/(19). It gives the gain, phase and
+delay margins of the loop broken at the plant input, and the RMS effort that the tracking
+noise alone causes (discrete Lyapunov equation). Saturation, rate limits and the fuzzy
+allocation are left out: a margin is necessary for the simulation to behave, not sufficient.
 
-* **Plant** (eq. 1 decoupled as eqs. 11, 16 and 21): surge ``m11 u' = -d11 u + X``,
-  yaw ``m44 r' = -d44 r + N``, heave ``m33 w' = -d33 w + Z``; the fin force follows the
-  demanded force through the first-order thrust lag ``T_lag`` of ``robcutt_sim.fins``
-  and a zero-order hold over h (the allocation is taken as its static inverse, gain 1).
-* **Tracking**: the pose is ``latency`` old when delivered (a fractional delay, exact in
-  the discretisation). Surge sees u through the velocity pipeline of
-  ``robcutt_sim.tracking``: backward difference of the delayed position, then the
-  first-order low-pass of time constant ``velocity_filter_time_constant``.
-* **Controller**: the ESO of eq. (15) (surge) or eq. (20) (heading, depth), fed with the
-  effort applied in the elapsed period, and the laws (12)/(14), (17)/(19), the TD held at
-  the operating point (it only shapes the reference). The effort convention is that of
-  ``robcutt_control.adrc.controllers``: b0 is the rate of the channel per unit of the
-  normalised effort tau / effort_max, so the loop's nominal gain ratio is
-  b / b0 = (effort_max / m) / b0.
-
-Margins are those of the loop broken at the plant input: the gain margins are the
-lowest and highest factor on the plant gain (the fin force per demanded force, i.e. on
-b / b0) that keep every closed-loop eigenvalue inside the unit circle, found from the
-eigenvalues themselves; the phase margin and its crossover come from the loop's
-frequency response L(e^{j w h}) = -C P. The delay margin is PM / w_c.
-
-Saturation, the fins' rate limits and the fuzzy allocation's interpolation are left
-out (they are nonlinear); a margin here is therefore necessary for the closed loop of
-the simulation to behave, not sufficient.
-
-The noise figure is the RMS of the normalised effort that the tracking noise alone
-causes in the closed loop (sigma_xy along track for surge, sigma_psi, sigma_z), from the
-discrete Lyapunov equation.
+Details: doc/paper-experiments.md#the-linear-margins-stability
 """
 from __future__ import annotations
 

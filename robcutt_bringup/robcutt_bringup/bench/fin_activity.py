@@ -1,5 +1,26 @@
 """``bench_fin_activity``: what keeps Table I's efforts and the fins at their limits.
 
+Runs Table I in-process on a grid of the tracking noise's scale and the fins' frequency rate
+limit (and the optional tuned set), and prints one Markdown table of the shares of steps and
+of time at the limits. ``DESCRIPTION`` below is its ``--help`` text (usage, factors, columns).
+
+Details: doc/paper-experiments.md#the-benchmark-fin_activity
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from robcutt_bringup.bench import results_page, runner
+from robcutt_bringup.bench.runner import default_jobs, max_of, mean_of
+from robcutt_bringup.run import cli_options as cli
+from robcutt_bringup.scenario import load_scenario
+
+
+# The --help text.
+DESCRIPTION = """\
+``bench_fin_activity``: what keeps Table I's efforts and the fins at their limits.
+
     bench_fin_activity [--seeds 1 2 3] [--scenarios paper_n1 paper_n2]
                        [--noise-scales 1 0.25 0.1 0] [--freq-rates 2.5 20] [--jobs 2]
                        [--json PATH]
@@ -20,15 +41,6 @@ limits, and after landing the share of time the deflection and the frequencies s
 limit of the fin driver (``metrics.fin_activity``; worst seed), the path figures beside
 them. The 10 % bound after landing is the figure to read.
 """
-from __future__ import annotations
-
-import argparse
-import sys
-
-from robcutt_bringup.bench import results_page, runner
-from robcutt_bringup.bench.runner import default_jobs, max_of, mean_of
-from robcutt_bringup.run import cli_options as cli
-from robcutt_bringup.scenario import load_scenario
 
 NOISE_KEYS = ('sigma_xy', 'sigma_z', 'sigma_psi')
 TUNED = 'simulated_vehicle_gains'
@@ -77,7 +89,7 @@ def positive(text: str) -> float:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = cli.parser('bench_fin_activity', __doc__, cli.BENCH_EXIT_CODES)
+    parser = cli.parser('bench_fin_activity', DESCRIPTION, cli.BENCH_EXIT_CODES)
     parser.add_argument('--seeds', nargs='+', type=cli.seed, default=[1, 2, 3])
     parser.add_argument('--scenarios', nargs='+', default=['paper_n1', 'paper_n2'],
                         choices=['paper_n1', 'paper_n2'])

@@ -1,5 +1,30 @@
 """``bench_guidance_modes``: guidance mode 'paper' against 'integral', under currents.
 
+Runs every (case, control law, guidance mode, seed) in-process with the default tracking
+noise and disturbances and prints one Markdown table; ``--sweep`` runs the integral mode over
+adaptation gains (the measured side of the gain choice argued in
+:mod:`robcutt_guidance.integral_los`). ``DESCRIPTION`` below is its ``--help`` text (usage,
+cases).
+
+Details: doc/paper-experiments.md#guidance-modes-under-currents-guidance_modes
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+from robcutt_bringup.bench import runner
+from robcutt_bringup.bench.runner import (algorithm_overrides, default_jobs, LANDING_COLUMNS,
+                                          LANDING_FIGURES, max_of, mean_of)
+from robcutt_bringup.run import cli_options as cli
+from robcutt_guidance.helix import generate_helix, RIGHT_HANDED
+
+
+# The --help text.
+DESCRIPTION = """\
+``bench_guidance_modes``: guidance mode 'paper' against 'integral', under currents.
+
     bench_guidance_modes [--seeds 1 2 3 4 5] [--laws adrc pid] [--cases ...] [--jobs 2]
                          [--json PATH]
     bench_guidance_modes --sweep [--gains 0 0.003 0.006 0.012 0.024] [--seeds 1 2 3]
@@ -24,17 +49,6 @@ to each of --gains on n1_0.02, n2_0.02 and n2_0.04 (ADRC) and prints, per
 gain, the worst max error after landing and the mean RMS error: the measured side of
 the gain choice argued in robcutt_guidance.integral_los.
 """
-from __future__ import annotations
-
-import argparse
-import math
-import sys
-
-from robcutt_bringup.bench import runner
-from robcutt_bringup.bench.runner import (algorithm_overrides, default_jobs, LANDING_COLUMNS,
-                                          LANDING_FIGURES, max_of, mean_of)
-from robcutt_bringup.run import cli_options as cli
-from robcutt_guidance.helix import generate_helix, RIGHT_HANDED
 
 MODES = ('paper', 'integral')
 LAWS = ('adrc', 'pid')
@@ -114,7 +128,7 @@ def gain(text: str) -> float:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = cli.parser('bench_guidance_modes', __doc__, cli.BENCH_EXIT_CODES)
+    parser = cli.parser('bench_guidance_modes', DESCRIPTION, cli.BENCH_EXIT_CODES)
     parser.add_argument('--seeds', nargs='+', type=cli.seed, default=None,
                         help='seeds (default: 1-5; with --sweep 1-3)')
     parser.add_argument('--cases', nargs='+', default=list(CASES), choices=list(CASES))

@@ -3,34 +3,14 @@
     bench_latency [--cycles 2000] [--scenario paper_n2] [--executor events|single]
                   [--compose] [--fin-only] [--micro] [--baseline DIR] [--json]
 
-Starts the graph with the launcher in real time on a domain this process holds, and
-runs a probe node alongside, subscribed to every message of the control chain
-(``pose`` -> ``guidance/setpoint`` -> ``{surge,heading,depth}/effort`` ->
-``fin_command``). For each message the probe keeps the DDS source timestamp (when the
-publisher wrote it) and the reception timestamp (when it reached the probe's reader),
-both wall clock, like the real-time stamps. So the figures do not include the probe's
-own executor delay.
+Starts the graph in real time with a probe node subscribed to every message of the control
+chain and prints, from the DDS source and reception timestamps, the pose-to-``fin_command``
+latency (p50, p99, max), the time of each hop and the jitter of the 20 Hz beat; ``--micro``
+splits a node's time into serialisation, compute and executor. ``--baseline DIR`` measures
+another built work tree first (:mod:`.compare`). The table goes to
+``doc/results/bench_latency[_compose].md``.
 
-* **Latency**: ``fin_command`` reception - pose stamp, the time the vehicle (a reader
-  of ``fin_command`` like the probe) waits for the answer to a pose: p50, p99, max.
-  Targets p99 <= 8 ms with separate processes, <= 1.5 ms with ``--compose`` (the
-  nodes in one container process).
-* **Per hop**: the vehicle timer's lateness (pose written - stamp), each node's time
-  (its output written - its input received: executor wake-up, take, deserialise,
-  callback, serialise, publish) and each DDS delivery (received - written).
-* **Jitter** of the 20 Hz beat at the fin command: standard deviation and max
-  deviation from 50 ms of the inter-arrival time of consecutive stamps (a dropped
-  tracking sample gives no command; such gaps are counted, not taken as jitter).
-* ``--micro``: serialisation round trips of each message type, the pure algorithm
-  time per node (the same modules the nodes call), and the executor's own dispatch
-  cost, in this process, to split the node time into serialisation / compute /
-  executor.
-
-``--executor`` picks the nodes' executor (``ROBCUTT_EXECUTOR``, read by
-``robcutt_ros.node_main``) for an A/B comparison; the default is node_main's.
-``--baseline DIR`` first measures another built work tree's graph (old beside new,
-:mod:`.compare`). The table goes to ``doc/results/bench_latency[_compose].md``.
-Targets: p99 <= 8 ms with separate processes, <= 2 ms composed.
+Details: doc/performance.md#control-latency-latency
 """
 from __future__ import annotations
 

@@ -3,19 +3,13 @@
     bench_lockstep_speed [--scenario paper_n2] [--executor events|single] [--compose]
                          [--profile DIR] [--baseline DIR] [--json]
 
-Runs ``bringup --scenario paper_n2 --clock lockstep --json`` once (every node its own
-process, the vehicle stepping when the fin command for the current pose arrived) and
-prints how many times faster than real time it went: ``sim_time_s / wall_time_s`` from
-the launcher's summary (wall time includes start-up and shutdown of the nodes), the
-wall time per control step, and the CPU seconds all processes used per step. Targets:
->= 10x with separate processes, >= 25x with ``--compose`` (every node in one container
-process). ``--executor`` sets the nodes' executor (``ROBCUTT_EXECUTOR``) for an A/B run;
-``--baseline DIR`` first runs the same on another built work tree (old beside new,
-:mod:`.compare`). The table goes to ``doc/results/bench_lockstep_speed[_compose].md``.
-``--profile DIR`` runs it as ``bringup --profile DIR`` (every process under cProfile,
-which slows the run: its speed figures are not the benchmark's) and then prints where
-each process's time went (``bench.profile_report``).
-Compare with ``bench_inprocess_speed`` (the same closed loop without ROS).
+Runs ``bringup --scenario paper_n2 --clock lockstep --json`` once and prints how many times
+faster than real time it went, the wall time per control step and the CPU seconds all
+processes used per step. ``--baseline DIR`` first runs another built work tree
+(:mod:`.compare`); ``--profile DIR`` prints where each process's time went. The table goes
+to ``doc/results/bench_lockstep_speed[_compose].md``.
+
+Details: doc/performance.md#lockstep-speed-lockstep_speed
 """
 from __future__ import annotations
 

@@ -3,17 +3,13 @@
     bench_resources [--scenario paper_n2] [--window 60] [--warmup 10] [--clock realtime]
                     [--record] [--compose] [--baseline DIR]
 
-Starts the graph with the launcher (``bringup --clock realtime --run-dir DIR``), reads
-the node pids from ``DIR/pids.json``, and after ``--warmup`` seconds samples each
-process's user + system CPU time (``/proc/<pid>/stat``, fields 14 and 15, all threads)
-over ``--window`` seconds of wall time, and its resident set (``VmRSS`` and the peak
-``VmHWM`` from ``/proc/<pid>/status``). Prints one row per node, the total of the seven
-nodes, the whole process tree (targets, with ``--record``: <= 25 % of one core with
-separate processes, <= 12 % composed), the launcher's own monitor apart, and the machine;
-``--baseline DIR`` first measures the same on another built work tree (old beside new,
-:mod:`.compare`). The table goes to ``doc/results/bench_resources.md``.
+Starts the graph with the launcher and samples each process's CPU time and resident set from
+``/proc`` over ``--window`` s; prints one row per node, the totals and the machine.
+``--baseline DIR`` first measures another built work tree (:mod:`.compare`). The table goes
+to ``doc/results/bench_resources.md``. The helpers here (``machine()``, ``Launch``) are
+shared by the other benchmarks.
 
-The helpers here (``machine()``, ``Launch``) are shared by the other benchmarks.
+Details: doc/performance.md#cpu-and-memory-resources
 """
 from __future__ import annotations
 

@@ -3,17 +3,12 @@
     bench_soak [--duration 300] [--busy-loops 2] [--warmup 20] [--sample 10]
                [--scenario paper_n2] [--compose] [--record] [--baseline DIR] [--json]
 
-Starts ``--busy-loops`` CPU hogs (``yes > /dev/null``, the issue's load) and the graph
-in real time (``bringup --clock realtime``, the helix made long enough with
-``path_generator.turns`` that the target is not reached within the run), samples the
-launcher's resident set (``VmRSS``) every ``--sample`` s, stops the run with Ctrl-C after
-``--duration`` s of wall time and reads its summary's deadlines: late steps (a fin command
-that arrived more than one period after its pose) and safe outputs from stale input
-(``robcutt_sim.deadlines``). Targets: 0 safe outputs from stale input and <= 1 % late
-steps beside two busy loops (5 min); the launcher's RSS flat within 5 MB (30 min:
-``--duration 1800``). ``--baseline DIR`` first runs another built work tree (old beside
-new; a tree without step records gives no deadline figures). The table goes to
-``doc/results/bench_soak.md``.
+Runs the graph in real time beside ``--busy-loops`` CPU hogs for ``--duration`` s of wall
+time, samples the launcher's resident set and reads the summary's deadlines (late steps,
+safe outputs from stale input: ``robcutt_sim.deadlines``). ``--baseline DIR`` first runs
+another built work tree. The table goes to ``doc/results/bench_soak.md``.
+
+Details: doc/performance.md#the-soak-soak
 """
 from __future__ import annotations
 

@@ -5,24 +5,13 @@
           [--set NODE.PARAM=VALUE ...] [--time-limit S] [--json PATH]
           [--engine processes | dask] [--scheduler tcp://HOST:8786] [--no-progress]
 
-Run i (0-based) uses seed ``first_seed + i`` and, for every ``--draw`` in the order
-given, one value from ``numpy.random.default_rng([draw_seed, i])``: the draws of a
-run depend only on (draw_seed, i), so a run can be repeated alone. ``--set`` applies
-to every run. The metrics of every run are those of ``bench.runner.run_case``; the
-table gives, for each, the number of runs with a value (a run that never lands has
-no landing time nor error after landing), median, 95th percentile (linear
-interpolation, ``numpy.percentile``) and worst (the largest; for ``landed`` and
-``reached``: the count of true). ``--json`` writes every run and the statistics.
+Run i uses seed ``first_seed + i`` and draws from ``numpy.random.default_rng([draw_seed, i])``,
+so a run can be repeated alone; the table gives per metric the runs with a value, median,
+95th percentile and worst. ``--engine processes`` (default) uses local worker processes,
+``--engine dask`` a ``dask.distributed`` cluster; the per-run function
+``bench.runner.run_case`` is pure, so every engine gives the same results.
 
-Engines. ``--engine processes`` (the default) runs the cases on ``--jobs`` local worker
-processes. ``--engine dask`` makes them tasks of a ``dask.distributed`` cluster: a
-``LocalCluster`` of ``--jobs`` single-threaded worker processes, or, with
-``--scheduler tcp://HOST:8786``, a running cluster whose workers have this workspace
-installed and sourced (README, "Sweeps on a Dask cluster"). The per-run function
-``run_case(scenario, seed, overrides, time_limit)`` is pure (it reads only the
-installed scenario and config files and its arguments), so the same seeds and draws
-give the same results on every engine; only ``wall_time_s`` differs. A line on stderr
-reports each run as it completes (``--no-progress`` turns it off).
+Details: doc/sweeps.md#the-sweep-command-sweep
 """
 from __future__ import annotations
 

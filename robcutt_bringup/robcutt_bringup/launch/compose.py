@@ -1,5 +1,40 @@
 """``ros2 run robcutt_bringup container``: several robcutt nodes in one process.
 
+Each NODE (``path_generator``, ``guidance``, the three controllers, ``fin_allocation``,
+``vehicle``) is built as its own ``rclpy`` ``Node`` with the name, topics and QoS it has as
+a process of its own, and all of them spin on one executor; messages between them still go
+through the middleware. Parameters come from one ``--params-file`` keyed by full node name.
+A composed vehicle drives the executor once the observers named by
+``--wait-for-subscribers`` have subscribed. ``DESCRIPTION`` below is its ``--help`` text.
+
+Details: doc/nodes-and-topics.md#the-container-compose
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from typing import Callable
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.signals import SignalHandlerOptions
+from rclpy.utilities import remove_ros_args
+
+from robcutt_bringup.run import cli_options as cli
+from robcutt_common import stop_signals
+from robcutt_common.help_text import one_line
+from robcutt_ros.message_source import node_path, resolve_node
+from robcutt_ros.node_main import (arm_stop_deadline, begin_spin, check_ros_inputs,
+                                   dump_stacks_on_sigusr1, make_executor, profile_folder,
+                                   profiled, spin_until_shutdown, stopped_before_start,
+                                   USAGE_ERRORS)
+
+
+# The --help text.
+DESCRIPTION = """\
+``ros2 run robcutt_bringup container``: several robcutt nodes in one process.
+
     container NODE [NODE ...] [--wait-for-subscribers NAME,NAME] [--startup-timeout S]
               [--ros-args -r __ns:=/robcutt --params-file all.yaml ...]
 
@@ -33,26 +68,6 @@ under cProfile and writes ``DIR/container.prof`` when it stops (see
 Exit codes: 0 after Ctrl-C or SIGTERM, 2 for bad arguments or an invalid parameter,
 4 when the simulated vehicle left its work volume (as ``vehicle``).
 """
-from __future__ import annotations
-
-import argparse
-import sys
-import time
-from typing import Callable
-
-import rclpy
-from rclpy.executors import ExternalShutdownException
-from rclpy.signals import SignalHandlerOptions
-from rclpy.utilities import remove_ros_args
-
-from robcutt_bringup.run import cli_options as cli
-from robcutt_common import stop_signals
-from robcutt_common.help_text import one_line
-from robcutt_ros.message_source import node_path, resolve_node
-from robcutt_ros.node_main import (arm_stop_deadline, begin_spin, check_ros_inputs,
-                                   dump_stacks_on_sigusr1, make_executor, profile_folder,
-                                   profiled, spin_until_shutdown, stopped_before_start,
-                                   USAGE_ERRORS)
 
 SETTLE = 0.3  # [s] a waited-for node's subscriptions unchanged this long: all discovered
 
@@ -110,7 +125,7 @@ DRIVER = 'vehicle'      # the node whose own loop spins the executor
 
 def build_parser() -> argparse.ArgumentParser:
     parser = cli.parser(
-        'container', __doc__, (cli.EXIT_OK, cli.EXIT_FAILED, cli.EXIT_USAGE),
+        'container', DESCRIPTION, (cli.EXIT_OK, cli.EXIT_FAILED, cli.EXIT_USAGE),
         epilog='ROS arguments (remappings, --params-file) follow --ros-args and apply to '
                'every composed node.')
     # choices checked in parse_arguments: argparse 3.11 rejects an empty '*' list

@@ -1,5 +1,40 @@
 """bringup: run a scenario through the node graph.
 
+Starts every node as its own process with the scenario's parameters, on a private ROS domain,
+supervises them, ends the run at the target or the time limit (in lockstep, in the graph
+itself), stops the nodes in order and prints a summary (the object of ``simulate --json``).
+Flags, scenario, parameters and output paths are checked before any node starts.
+``DESCRIPTION`` below is its ``--help`` text (usage, ``--strict``, ``--profile``, signals).
+
+Details: doc/architecture.md#the-launcher-launcher
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import sys
+import time
+
+from robcutt_bringup.launch import launch_args, run_summary, start_order
+from robcutt_bringup.launch.goal_client import GoalError
+from robcutt_bringup.launch.launch_plan import (EXPECTED_PUBLISHERS, make_processes, NODES,
+                                                prepare_run, write_params)
+from robcutt_bringup.launch.lifecycle_driver import bring_up, TransitionFailed
+from robcutt_bringup.launch.run_watch import drain, plain_spin, report_foreign, RunWatch
+from robcutt_bringup.launch.supervisor import (GraphSession, Interrupted,
+                                               RECORDER_STOP_TIMEOUT, spin, STOP,
+                                               STOP_GRACE, STOP_TIMEOUT, Supervisor)
+from robcutt_bringup.run import cli_options as cli
+from robcutt_bringup.run.run_options import add_run_arguments
+from robcutt_common.help_text import one_line
+from robcutt_ros.node_main import profiled
+
+
+# The --help text.
+DESCRIPTION = """\
+bringup: run a scenario through the node graph.
+
     ros2 run robcutt_bringup bringup --scenario paper_n1 [--clock realtime|lockstep]
         [--record PATH] [--markers] [--seed N] [--set NODE.PARAM=VALUE ...] [--json]
         [--trajectory PATH] [--goal X,Y,Z] [--manual-lifecycle]
@@ -31,27 +66,6 @@ handler never raises inside rclpy); the nodes are stopped in order and the summa
 the run so far is printed, marked interrupted. A signal after the run ended (during the
 stop, the drain or the summary) exits 130/143 once they are done.
 """
-from __future__ import annotations
-
-import argparse
-import os
-import signal
-import sys
-import time
-
-from robcutt_bringup.launch import launch_args, run_summary, start_order
-from robcutt_bringup.launch.goal_client import GoalError
-from robcutt_bringup.launch.launch_plan import (EXPECTED_PUBLISHERS, make_processes, NODES,
-                                                prepare_run, write_params)
-from robcutt_bringup.launch.lifecycle_driver import bring_up, TransitionFailed
-from robcutt_bringup.launch.run_watch import drain, plain_spin, report_foreign, RunWatch
-from robcutt_bringup.launch.supervisor import (GraphSession, Interrupted,
-                                               RECORDER_STOP_TIMEOUT, spin, STOP,
-                                               STOP_GRACE, STOP_TIMEOUT, Supervisor)
-from robcutt_bringup.run import cli_options as cli
-from robcutt_bringup.run.run_options import add_run_arguments
-from robcutt_common.help_text import one_line
-from robcutt_ros.node_main import profiled
 
 # The parts (launch_args, launch_plan, start_order, supervisor, run_watch, run_summary)
 # are importable alone; these names stay importable from here too.
@@ -65,7 +79,7 @@ EXIT_CODES = (cli.EXIT_OK, cli.EXIT_FAILED, cli.EXIT_USAGE, cli.EXIT_NOT_REACHED
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = cli.parser('bringup', __doc__, EXIT_CODES)
+    parser = cli.parser('bringup', DESCRIPTION, EXIT_CODES)
     add_run_arguments(parser)
     launch_args.add_launch_arguments(parser)
     return parser

@@ -1,29 +1,13 @@
 """A rosbag2 (Jazzy) bag folder with one MCAP file, written without rosbag2.
 
-Layout (what ``ros2 bag record -s mcap`` makes, and rosbags / mcap readers expect)::
+Writes the layout that ``ros2 bag record -s mcap`` makes and rosbags / mcap readers expect
+(``<bag>/<bag>_0.mcap`` and ``<bag>/metadata.yaml``, version 9). :meth:`BagWriter.write`
+queues the bytes; they go into the MCAP writer in batches, once ``chunk_size`` bytes are
+queued and at every :meth:`BagWriter.flush`, which also closes the chunk in progress. A
+closed chunk survives a SIGKILL; :func:`recover` copies the complete chunks of a killed
+writer's file into a finished one. ``metadata.yaml`` is always replaced atomically.
 
-    <bag>/<bag>_0.mcap     header profile 'ros2'; schemas 'ros2msg' named pkg/msg/Type
-                           holding the full concatenated definition; channels 'cdr' with
-                           metadata offered_qos_profiles + topic_type_hash
-    <bag>/metadata.yaml    rosbag2_bagfile_information, version 9 (offered_qos_profiles a
-                           YAML sequence of QoS maps; the same BagMetadata is the file's
-                           'rosbag2' metadata record, key serialized_metadata)
-
-Batched writes: :meth:`BagWriter.write` only queues the bytes; they go into the MCAP
-writer in batches, once ``chunk_size`` bytes are queued and at every :meth:`BagWriter.flush`
-(the recorder calls it every ``flush_period``), which also closes the chunk in progress
-(zstd-compressed by default: the choice is measured in ``doc/bags.md``).
-``metadata.yaml`` is rewritten when a topic is added and at the close, not at every
-flush (it was an fsync'd YAML dump twice a second).
-
-Crash safety (chunked approach): messages go into MCAP chunks of at most
-``chunk_size`` bytes, and a flush closes the chunk in progress early. The file is written without a
-user-space buffer, so a finished chunk is in the kernel as soon as it is written and
-survives a SIGKILL of the process. A killed writer leaves a file without summary and
-footer whose complete chunks hold everything up to the last chunk boundary;
-:func:`recover` copies those into a finished file (write-then-rename) and rewrites
-``metadata.yaml`` from what it found. ``metadata.yaml`` itself is always replaced
-atomically (written to a temporary file, then renamed).
+Details: doc/bags.md#the-writer-bag_writer
 """
 from __future__ import annotations
 

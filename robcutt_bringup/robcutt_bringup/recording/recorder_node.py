@@ -1,5 +1,43 @@
 """The ``recorder`` node: records robcutt topics into a rosbag2 (Jazzy) MCAP bag.
 
+Like ``ros2 bag record`` (which this workspace does not have): it discovers the topics every
+``discovery_period`` s, subscribes each one raw once it has a publisher, with a QoS adapted
+to the publishers', and writes the CDR bytes as received, in batches
+(:class:`.bag_writer.BagWriter`). Its time stamps are those of ``ros2 bag record`` (with
+``--use-sim-time`` when ``use_sim_time`` is true: :class:`.sim_stamps.SimClockStamper`).
+SIGINT and SIGTERM drain the subscriptions and finish the bag; after a SIGKILL
+:func:`.bag_writer.recover` makes it readable. ``DESCRIPTION`` below is its ``--help`` text.
+
+Details: doc/bags.md#the-recorder-recorder_node
+"""
+from __future__ import annotations
+
+import dataclasses
+import signal
+import sys
+import threading
+import time
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
+from robcutt_bringup.recording import msgdef
+from robcutt_bringup.recording.bag_writer import BagWriter, DEFAULT_CHUNK_SIZE
+from robcutt_bringup.recording.sim_stamps import SimClockStamper
+from robcutt_common import stop_signals
+from robcutt_common.output_paths import check_new_folder
+from robcutt_ros.message_source import SourcedSubscription
+from robcutt_ros.node_main import command_line, dump_stacks_on_sigusr1, run_session
+
+
+# The --help text.
+DESCRIPTION = """\
+The ``recorder`` node: records robcutt topics into a rosbag2 (Jazzy) MCAP bag.
+
 Like ``ros2 bag record`` (which this workspace does not have):
 
 * topics are discovered every ``discovery_period`` s (``get_topic_names_and_types``):
@@ -42,28 +80,6 @@ bag then holds every chunk closed before the kill (chunks are closed at least ev
 ``flush_period`` s, see :mod:`.bag_writer`) and :func:`.bag_writer.recover` makes it
 readable.
 """
-from __future__ import annotations
-
-import dataclasses
-import signal
-import sys
-import threading
-import time
-
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-import rclpy
-from rclpy.clock import Clock, ClockType
-from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
-from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
-from robcutt_bringup.recording import msgdef
-from robcutt_bringup.recording.bag_writer import BagWriter, DEFAULT_CHUNK_SIZE
-from robcutt_bringup.recording.sim_stamps import SimClockStamper
-from robcutt_common import stop_signals
-from robcutt_common.output_paths import check_new_folder
-from robcutt_ros.message_source import SourcedSubscription
-from robcutt_ros.node_main import command_line, dump_stacks_on_sigusr1, run_session
 
 EXCLUDED_BY_DEFAULT = ('/parameter_events',)
 GLOBAL_BY_DEFAULT = ('/rosout', '/diagnostics')   # recorded without a topic list too
@@ -391,7 +407,7 @@ class Recorder(Node):
 
 
 def main(args=None) -> int:
-    code = command_line('recorder', __doc__, args, parameters=parameters_help(),
+    code = command_line('recorder', DESCRIPTION, args, parameters=parameters_help(),
                         exit_codes={2: 'bad argument or parameter, or the bag folder exists'})
     if code is not None:          # --help or a bad argument: no node, no bag folder
         return code

@@ -1,21 +1,12 @@
 """Receive times on the sim clock for a recorder that takes its topics from many queues.
 
-ROS-free. ``ros2 bag record --use-sim-time`` stamps a message with the sim time at which
-it arrived: the newest ``/clock`` value received before it. A recorder whose executor
-serves its subscriptions in turn, one message from each ready queue, does not take
-them in arrival order: when it lags, the ``/clock`` queue can run several messages
-behind (or ahead of) another topic's queue. Stamping a message with the newest
-``/clock`` *taken* then depends on the machine's load (the README's "Bags" section gives
-what that did on a loaded machine).
+ROS-free. ``ros2 bag record --use-sim-time`` stamps a message with the sim time at which it
+arrived: the newest ``/clock`` value received before it. :class:`SimClockStamper` orders by
+the middleware's receive timestamp (rmw's ``received_timestamp``): a message is held until a
+``/clock`` received after it has been taken, then stamped with the newest ``/clock`` received
+at or before it, whatever order the executor took the queues in.
 
-:class:`SimClockStamper` orders by the middleware's receive timestamp instead (rmw's
-``received_timestamp``, one clock for every subscription of the process): a message is
-held until a ``/clock`` received after it has been taken, and then stamped with the
-value of the newest ``/clock`` received at or before it. That is the sim time of its
-arrival, whatever order the executor took the queues in. Messages received before the
-first ``/clock`` get its value; at the end, held messages get the newest one before
-them (or 0 when no ``/clock`` ever came). Without receive timestamps (0, a middleware
-that gives none) a message is stamped with the newest ``/clock`` taken, at once.
+Details: doc/bags.md#sim-clock-stamps-sim_stamps
 """
 from __future__ import annotations
 
