@@ -1,4 +1,4 @@
-"""The shape of the code: no function in the tracked Python files is longer than 60 lines.
+"""The shape of the code: no function longer than 60 lines, no module docstring over 15.
 
 A function's length is ``end_lineno - lineno + 1`` of its ``ast`` node: from its ``def`` line
 (decorators not counted) to its last line, docstring and nested functions included.
@@ -57,3 +57,66 @@ def test_every_allowed_exception_is_still_needed():
     long = _long_functions()
     stale = [key for key in ALLOWED if key not in long]
     assert not stale, f'no longer longer than {MAX_LINES} lines, remove from ALLOWED: {stale}'
+
+
+# --- module docstrings: what the module does and its sources, in at most 15 lines ---
+
+PACKAGES = ('robcutt_msgs', 'robcutt_guidance', 'robcutt_control', 'robcutt_sim',
+            'robcutt_bringup')
+MAX_DOCSTRING_LINES = 15
+# being changed on other branches; remove each once shortened
+ALLOWED_LONG_DOCSTRINGS = {
+    'robcutt_bringup/robcutt_bringup/analysis/calibrate.py',
+    'robcutt_bringup/robcutt_bringup/bench/adrc_vs_pid.py',
+    'robcutt_bringup/robcutt_bringup/closed_loop.py',
+    'robcutt_bringup/robcutt_bringup/launch/graph_monitor.py',
+    'robcutt_bringup/robcutt_bringup/scenario.py',
+    'robcutt_control/robcutt_control/adrc/controllers.py',
+    'robcutt_control/robcutt_control/adrc/eso.py',
+    'robcutt_control/robcutt_control/allocation/rules.py',
+    'robcutt_control/robcutt_control/allocation/step.py',
+    'robcutt_control/robcutt_control/channel.py',
+    'robcutt_control/robcutt_control/nodes/controller_node.py',
+    'robcutt_control/robcutt_control/nodes/fin_allocation_node.py',
+    'robcutt_control/robcutt_control/pid/controllers.py',
+    'robcutt_guidance/robcutt_guidance/integral_los.py',
+    'robcutt_guidance/robcutt_guidance/nodes/guidance_node.py',
+    'robcutt_guidance/robcutt_guidance/nodes/path_generator_node.py',
+    'robcutt_sim/robcutt_sim/nodes/vehicle_node.py',
+    'robcutt_sim/robcutt_sim/vehicle.py',
+}
+
+
+@functools.lru_cache(maxsize=None)
+def _long_docstrings() -> dict:
+    """Return path -> length of every module docstring of the packages over the limit.
+
+    A docstring's length counts its lines from the opening to the closing quotes' line.
+    """
+    found = {}
+    for name in _tracked_python_files():
+        if name.split('/')[0] not in PACKAGES:
+            continue
+        body = ast.parse((ROOT / name).read_text(), filename=name).body
+        if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
+                and isinstance(body[0].value.value, str):
+            length = body[0].end_lineno - body[0].lineno + 1
+            if length > MAX_DOCSTRING_LINES:
+                found[name] = length
+    return found
+
+
+def test_no_module_docstring_is_longer_than_15_lines():
+    """Derivations, design reasons and measured facts go to doc/, not the module header."""
+    offenders = {path: n for path, n in _long_docstrings().items()
+                 if path not in ALLOWED_LONG_DOCSTRINGS}
+    assert not offenders, 'module docstrings longer than %d lines:\n%s' % (
+        MAX_DOCSTRING_LINES, '\n'.join(f'  {path} ({n} lines)'
+                                       for path, n in sorted(offenders.items())))
+
+
+def test_every_allowed_long_docstring_is_still_long():
+    """A module whose docstring got short (or went away) is taken off the list."""
+    stale = sorted(set(ALLOWED_LONG_DOCSTRINGS) - set(_long_docstrings()))
+    assert not stale, (f'module docstring within {MAX_DOCSTRING_LINES} lines, remove from '
+                       f'ALLOWED_LONG_DOCSTRINGS: {stale}')
