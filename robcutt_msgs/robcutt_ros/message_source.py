@@ -324,6 +324,15 @@ class PublisherGuard:
         else:
             self._node.destroy_subscription(subscription)
 
+    @property
+    def topic_name(self) -> str:
+        """Return the resolved topic name, as the rclpy subscription it stands for does."""
+        return self.topic
+
+    def get_publisher_count(self) -> int:
+        """Return the number of publishers matched with the guarded subscription."""
+        return self.subscription.get_publisher_count()
+
     def foreign(self) -> set:
         """Return the publishers of other nodes seen now (graph) or that sent (messages)."""
         return set(self._reported)
