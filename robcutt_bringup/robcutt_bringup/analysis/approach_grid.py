@@ -36,13 +36,31 @@ def cells() -> list:
     return [(turns, hand) for turns in TURNS for hand in HANDS]
 
 
+def cell_overrides(turns: int, hand: str) -> list:
+    """Return the ``NODE.PARAM=VALUE`` overrides of paper_n1 that make cell (turns, hand)."""
+    return [f'path_generator.turns={turns}', f'path_generator.handedness={hand}',
+            f'path_generator.target={list(TARGET)}']
+
+
 def run(turns: int, hand: str, seed: int, overrides: Sequence[str] = ()) -> dict:
     """Run cell (``turns``, ``hand``) once on ``seed``; return its metrics."""
-    scenario = load_scenario(SCENARIO, [f'path_generator.turns={turns}',
-                                        f'path_generator.handedness={hand}',
-                                        f'path_generator.target={list(TARGET)}',
-                                        *overrides], time_limit=TIME_LIMIT)
+    scenario = load_scenario(SCENARIO, [*cell_overrides(turns, hand), *overrides],
+                             time_limit=TIME_LIMIT)
     return closed_loop.run(scenario, seed).metrics
+
+
+def case(turns: int, hand: str, seed: int, overrides: Sequence[str] = ()) -> tuple:
+    """Return the ``bench.runner.run_case`` arguments of one run of cell (turns, hand)."""
+    return (SCENARIO, seed, (*cell_overrides(turns, hand), *overrides), TIME_LIMIT)
+
+
+def metrics_of(result: dict) -> dict:
+    """Return the part of a ``run_case`` result that :func:`cell_failures` reads."""
+    return {'approach': {'within_m': result['approach_within_m'],
+                         'first_within_s': result['first_within_s'],
+                         'max_error_after_first_within_m':
+                             result['max_error_after_first_within_m']},
+            'landed': result['landed'], 'landing_time_s': result['landing_time_s']}
 
 
 def run_failures(metrics: dict) -> list:

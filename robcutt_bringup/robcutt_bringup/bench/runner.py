@@ -101,10 +101,11 @@ def run_case(scenario: str, seed: int, overrides: Sequence[str] = (),
     Returns the scenario's metrics flattened to one level: landed, landing_time_s,
     max/rms_error_after_landing_m, final_distance_m, reached, initial_error_m, for
     each effort its RMS, total variation per second and saturated fraction of the
-    steps, the approach record (first_within_s, max_error_after_first_within_m), the
-    fraction of time after landing each fin frequency and the deflection spend at a
-    limit, sim_time_s and wall_time_s. Deterministic for its arguments (but the wall
-    time).
+    steps, the approach record (approach_within_m, first_within_s,
+    max_error_after_first_within_m), the fraction of time after landing each fin
+    frequency and the deflection spend at a limit, the mean true surge speed after
+    landing (mean_u_after_landing_mps), the largest |deflection| [rad], sim_time_s and
+    wall_time_s. Deterministic for its arguments (but the wall time).
     """
     sc = load_scenario(scenario, list(overrides), time_limit=time_limit, tuning=tuning)
     closed_loop.check_parameters(sc)
@@ -124,12 +125,18 @@ def run_case(scenario: str, seed: int, overrides: Sequence[str] = (),
                     abs(sc.parameters[node]['effort_max']))
         tau = result.column(column)
         out[f'{name}_saturated'] = float(np.mean(np.abs(tau) >= limit - 1e-12))
+    out['approach_within_m'] = m['approach']['within_m']
     out['first_within_s'] = m['approach']['first_within_s']
     out['max_error_after_first_within_m'] = m['approach']['max_error_after_first_within_m']
     after = (m.get('fin_activity') or {}).get('after_landing') or {}
     for name in ('freq_left_hz', 'freq_right_hz', 'deflection_rad'):
         out[f'{name}_at_limit_after_landing'] = (after.get(name) or {}).get(
             'at_limit_fraction')
+    out['mean_u_after_landing_mps'] = None
+    if m['landed']:
+        after_landing = result.column('t') >= m['landing_time_s']
+        out['mean_u_after_landing_mps'] = float(np.mean(result.column('u')[after_landing]))
+    out['max_abs_deflection_rad'] = float(np.nanmax(np.abs(result.column('deflection'))))
     out['sim_time_s'] = result.sim_time_s
     out['wall_time_s'] = result.wall_time_s
     return out
