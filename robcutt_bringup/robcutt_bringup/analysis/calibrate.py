@@ -1,138 +1,104 @@
-"""``calibrate``: fit the free plant, fin and tracking parameters to the paper's experiments.
+"""``calibrate``: fit the free fin and tracking parameters on one experiment, predict the other.
 
-The paper reports behaviour, not plant numbers (Sec. VI, Figs. 9-17). The targets:
-
-* initial path error about 1.2 m (experiment 1; for experiment 2 it follows from its start);
-* the vehicle lands on the helix and reaches the target (gamma_g 0.1 m);
-* maximum error after landing 0.10 m (N = 1) and 0.16 m (N = 2);
-* after first coming within 0.1 m the error stays below 0.15 m (a smooth landing);
-* mean surge speed after landing close to u_d (0.08 and 0.06 m/s);
-* fin deflection within +-30 deg (the fin driver clips it; checked, not scored).
-
-Printed beside the score, not scored: the share of the steps with the yaw moment at its
-limit and the worst share of the time after landing with the deflection at a limit. The
-paper's Sec. VI reports the deflection "fluctuated between -30 deg and 30 deg" under
-Table I, so time at the deflection limit is not a departure from the experiments to fit.
-
-The free parameters are those the paper's text does not fix and the open-model scaling
-cannot pin down within a factor of a few (each range is in ``config/vehicle.yaml``): the
-fin thrust lag, the fin frequency and deflection rate limits (the allocation's limiter
-follows them), and the tracking system's noise level. The inertia, damping and fin
-geometry stay at their scaled estimates. Each candidate runs Table I (the package
-defaults, no tuning file) on paper_n1 and paper_n2 with the default noise and
-disturbances on the given seeds, in parallel processes; the residuals are relative:
-
-    r_err   = (max error after landing - paper) / paper        (per experiment, worst seed)
-    r_speed = (mean u after landing - u_d) / u_d                (per experiment, mean)
-    r_init  = (initial error - 1.2 m) / 1.2 m                   (experiment 1)
-
-and the score is sum(r^2), plus 10 per run that does not land, reach the target or keep the
-paper's maximum error after landing (the bounds are hard), plus 1 per run that exceeds
-0.15 m after first coming within 0.1 m (the smoothness of the approach, which the guidance
-decides more than the plant), plus 10 per failing cell of the approach grid
-(``robcutt_bringup.analysis.approach_grid``: N = 0..5, both handednesses, seeds 1-3, the check
-``tests/bringup/test_approach.py`` holds the defaults to; ``--no-approach`` skips it).
-The best candidate and every candidate's residuals are printed; the chosen values are
-written into ``config/vehicle.yaml`` by hand (one fact, one place) and recorded in
-``doc/calibration.md``.
+The paper reports behaviour, not plant numbers (Sec. VI, Figs. 9-17). Every candidate of
+``GRID`` (thrust lag, fin frequency rate limit, deflection slew, tracking noise) runs
+Table I on both experiments. Each fit of ``FITS`` scores the candidates on its fit
+experiment alone (relative residuals of the worst max error after landing, of the mean
+surge speed after landing and, for experiment 1, of the initial error; hard bounds) and on
+the approach grid (``analysis.approach_grid``, run for the leading candidates until the
+best has passed or failed it); the best candidate's figures on the other experiment are
+its prediction, not refitted. ``robcutt_sim/config/vehicle.yaml`` holds the best of the fit
+on experiment 1 (``ADOPTED``), written there by hand. Runs are cached
+(``bench.case_cache``), so an interrupted fit resumes; the tables go to
+``doc/results/calibration.md``. Method and score: ``doc/calibration.md``.
 """
 from __future__ import annotations
 
 import argparse
-from concurrent.futures import ProcessPoolExecutor
 import itertools
-import json
 import math
-import os
 import sys
 import time
 
 import numpy as np
+from robcutt_bringup.bench import case_cache, results_page
+from robcutt_bringup.bench.runner import command_header
 from robcutt_bringup.run import cli_options as cli
 
 PAPER = {'paper_n1': {'max_error': 0.10, 'u_d': 0.08},
          'paper_n2': {'max_error': 0.16, 'u_d': 0.06}}
-INITIAL_ERROR = 1.2          # [m] Sec. VI, both experiments ("about 1.2 m")
-REENTRY_BOUND = 0.15         # [m] no excursion beyond this after first within ...
-REENTRY_START = 0.10         # [m] ... this
+INITIAL_ERROR = 1.2          # [m] Sec. VI, experiment 1 ("about 1.2 m")
+REENTRY_BOUND = 0.15         # [m] no excursion beyond this after first within 0.1 m
 PENALTY = 10.0               # per run that misses a paper bound (lands, reaches, max error)
 ROUGH_PENALTY = 1.0          # per run whose landing is not smooth (re-entry beyond 0.15 m)
 APPROACH_PENALTY = 10.0      # per failing cell of the approach grid (a hard bound)
+FITS = (('paper_n1', 'paper_n2'), ('paper_n2', 'paper_n1'))   # (fitted on, predicted)
+ADOPTED = 'paper_n1'         # vehicle.yaml holds the best of the fit on this experiment
 
 #: The free parameters and the candidate values of the grid (within vehicle.yaml's ranges).
 GRID = {
     'vehicle.fins.thrust_lag': (0.05, 0.1),
     'vehicle.fins.freq_rate_max': (2.5, 5.0, 10.0, 20.0),
     'vehicle.fins.deflection_rate_max': (math.radians(60.0), math.radians(120.0)),
-    'noise': ('low', 'mid'),
+    'noise': ('low', 'mid', 'conservative'),
 }
-#: Tracking noise levels: (sigma_xy [m], sigma_z [m], sigma_psi [rad], latency [s]).
-NOISE = {'low': (0.001, 0.001, math.radians(0.25), 0.05),
-         'mid': (0.002, 0.002, math.radians(0.5), 0.05)}
+TRACKING_KEYS = ('sigma_xy', 'sigma_z', 'sigma_psi', 'latency',
+                 'velocity_filter_time_constant')
+#: Tracking noise levels, TRACKING_KEYS [m, m, rad, s, s]; 'conservative' is the tuning
+#: file of that name (robcutt_bringup/config/tracking_conservative.yaml).
+NOISE = {'low': (0.001, 0.001, math.radians(0.25), 0.05, 0.1),
+         'mid': (0.002, 0.002, math.radians(0.5), 0.05, 0.1)}
+CONSERVATIVE = 'tracking_conservative'
+
+
+def noise_values(level: str) -> dict:
+    """Return the tracking parameters (TRACKING_KEYS) of a noise level."""
+    if level == 'conservative':
+        from robcutt_bringup.scenario import load_tuning
+        tracking = load_tuning(CONSERVATIVE)['vehicle']['tracking']
+        return {k: float(tracking[k]) for k in TRACKING_KEYS}
+    return dict(zip(TRACKING_KEYS, NOISE[level]))
 
 
 def candidate_overrides(candidate: dict) -> list:
+    """Return the ``--set`` overrides of a candidate (the allocation's limiter follows)."""
     out = []
     for key, value in candidate.items():
         if key == 'noise':
-            sxy, sz, spsi, lat = NOISE[value]
-            out += [f'vehicle.tracking.sigma_xy={sxy}', f'vehicle.tracking.sigma_z={sz}',
-                    f'vehicle.tracking.sigma_psi={spsi}', f'vehicle.tracking.latency={lat}']
-        else:
-            out.append(f'{key}={value}')
-            if key == 'vehicle.fins.freq_rate_max':          # the allocation's limiter follows
-                out.append(f'fin_allocation.freq_rate_max={value}')
-            if key == 'vehicle.fins.deflection_rate_max':
-                out.append(f'fin_allocation.deflection_rate_max={value}')
+            out += [f'vehicle.tracking.{k}={v!r}' for k, v in noise_values(value).items()]
+            continue
+        out.append(f'{key}={value!r}')
+        if key == 'vehicle.fins.freq_rate_max':
+            out.append(f'fin_allocation.freq_rate_max={value!r}')
+        if key == 'vehicle.fins.deflection_rate_max':
+            out.append(f'fin_allocation.deflection_rate_max={value!r}')
     return out
 
 
-def run_metrics(args: tuple) -> dict:
-    """One run (in a worker process): the figures the residuals need."""
-    scenario_name, seed, overrides = args
-    from robcutt_bringup import closed_loop
-    from robcutt_bringup.scenario import load_scenario
-    sc = load_scenario(scenario_name, overrides)
-    r = closed_loop.run(sc, seed)
-    m = r.metrics
-    err = r.column('guidance_error')
-    t = r.column('t')
-    within = np.nonzero(err < REENTRY_START)[0]
-    after_first = float(np.nanmax(err[within[0]:])) if within.size else None
-    limit = abs(float(sc.parameters['heading_controller']['effort_max']))
-    yaw_at_limit = float(np.mean(np.abs(r.column('tau_r')) >= limit - 1e-12))
-    after_landing = (m.get('fin_activity') or {}).get('after_landing') or {}
-    deflection_at_limit = (after_landing.get('deflection_rad') or {}).get('at_limit_fraction')
-    mean_u = None
-    if m['landed']:
-        after = t >= m['landing_time_s']
-        mean_u = float(np.mean(r.column('u')[after]))
-    return {'scenario': scenario_name, 'seed': seed, 'landed': m['landed'],
-            'reached': m['reached'], 'landing_time_s': m['landing_time_s'],
-            'max_error_after_landing_m': m['max_error_after_landing_m'],
-            'max_error_after_first_within_m': after_first,
-            'initial_error_m': m['initial_error_m'], 'mean_u_after_landing': mean_u,
-            'max_deflection_deg': float(np.degrees(np.nanmax(np.abs(r.column('deflection'))))),
-            'yaw_at_limit': yaw_at_limit, 'deflection_at_limit_after_landing': deflection_at_limit,
-            'sim_time_s': r.sim_time_s}
+def candidates() -> list:
+    """Every candidate of the grid, as {parameter: value}."""
+    return [dict(zip(GRID, values)) for values in itertools.product(*GRID.values())]
 
 
-def residuals(runs: list) -> tuple:
-    """(residual dict, runs missing a bound, runs landing roughly, score) of a candidate."""
+def residuals(runs: list, names=tuple(PAPER)) -> tuple:
+    """(residual dict, runs missing a bound, runs landing roughly, score) on ``names``.
+
+    ``runs`` are ``bench.runner.run_case`` results; only those of the experiments
+    ``names`` count.
+    """
     res, bad, rough = {}, 0, 0
-    for name, paper in PAPER.items():
+    for name in names:
+        paper = PAPER[name]
         mine = [r for r in runs if r['scenario'] == name]
         for r in mine:
-            ok = (r['landed'] and r['reached'] and r['max_error_after_landing_m']
-                  <= paper['max_error'])
-            bad += 0 if ok else 1
-            smooth = (r['max_error_after_first_within_m'] is not None
-                      and r['max_error_after_first_within_m'] <= REENTRY_BOUND)
-            rough += 0 if smooth else 1
+            bad += 0 if (r['landed'] and r['reached'] and r['max_error_after_landing_m']
+                         <= paper['max_error']) else 1
+            after = r['max_error_after_first_within_m']
+            rough += 0 if after is not None and after <= REENTRY_BOUND else 1
         errs = [r['max_error_after_landing_m'] for r in mine
                 if r['max_error_after_landing_m'] is not None]
-        speeds = [r['mean_u_after_landing'] for r in mine
-                  if r['mean_u_after_landing'] is not None]
+        speeds = [r['mean_u_after_landing_mps'] for r in mine
+                  if r['mean_u_after_landing_mps'] is not None]
         res[f'{name}.max_error'] = ((max(errs) - paper['max_error']) / paper['max_error']
                                     if errs else math.nan)
         res[f'{name}.mean_u'] = ((float(np.mean(speeds)) - paper['u_d']) / paper['u_d']
@@ -146,17 +112,12 @@ def residuals(runs: list) -> tuple:
     return res, bad, rough, score
 
 
-def run_approach(args: tuple) -> dict:
-    """One run of the approach grid (in a worker process): its cell, seed and metrics."""
-    turns, hand, seed, overrides = args
-    from robcutt_bringup.analysis import approach_grid
-    m = approach_grid.run(turns, hand, seed, overrides)
-    return {'cell': (turns, hand), 'seed': seed, 'approach': m['approach'],
-            'landed': m['landed'], 'landing_time_s': m['landing_time_s']}
-
-
 def approach_failures(runs: list) -> list:
-    """Return the failing cells of a candidate's approach runs: [(cell, what it misses)]."""
+    """Return the failing cells of a candidate's approach runs: [(cell, what it misses)].
+
+    ``runs`` are dicts with ``cell`` (turns, hand), ``seed`` and the approach metrics of
+    ``approach_grid.metrics_of``.
+    """
     from robcutt_bringup.analysis import approach_grid
     by_cell: dict = {}
     for r in runs:
@@ -175,99 +136,202 @@ def activity(runs: list) -> tuple:
     (mean share of the steps with tau_r at its limit, worst share of the time after
     landing with the deflection at a limit, or None).
     """
-    yaw = float(np.mean([r['yaw_at_limit'] for r in runs]))
-    defl = [r['deflection_at_limit_after_landing'] for r in runs
-            if r['deflection_at_limit_after_landing'] is not None]
+    yaw = float(np.mean([r['yaw_moment_Nm_saturated'] for r in runs]))
+    defl = [r['deflection_rad_at_limit_after_landing'] for r in runs
+            if r['deflection_rad_at_limit_after_landing'] is not None]
     return yaw, (max(defl) if defl else None)
 
 
+class Experiment:
+    """The runs of every candidate, cached, and the approach grid run on demand."""
+
+    def __init__(self, args, cache: case_cache.CaseCache):
+        self.args, self.cache = args, cache
+        self.cands = candidates()
+        self.overrides = [tuple(candidate_overrides(c)) for c in self.cands]
+        self.runs: list = []
+        self.approach: dict = {}           # candidate index -> failing cells
+
+    def _run(self, cases: list, what: str) -> list:
+        return case_cache.run_cached(cases, self.cache, self.args.jobs, self.args.engine,
+                                     self.args.scheduler,
+                                     case_cache.progress_printer(f'calibrate ({what})'))
+
+    def run_experiments(self) -> None:
+        cases = [(name, seed, over) for over in self.overrides for name in PAPER
+                 for seed in self.args.seeds]
+        results = self._run(cases, 'experiments')
+        per = len(PAPER) * len(self.args.seeds)
+        self.runs = [results[i * per:(i + 1) * per] for i in range(len(self.cands))]
+
+    def approach_of(self, i: int) -> list:
+        """Run (or take from the cache) candidate ``i``'s approach grid; its failing cells."""
+        from robcutt_bringup.analysis import approach_grid
+        if i not in self.approach:
+            cells = [(t, h, s) for t, h in approach_grid.cells() for s in approach_grid.SEEDS]
+            results = self._run([approach_grid.case(t, h, s, self.overrides[i])
+                                 for t, h, s in cells], f'approach grid, candidate {i}')
+            self.approach[i] = approach_failures(
+                [{'cell': (t, h), 'seed': s, **approach_grid.metrics_of(r)}
+                 for (t, h, s), r in zip(cells, results)])
+        return self.approach[i]
+
+    def rank(self, fit: str) -> list:
+        """Candidate indices by their fit score on ``fit``, the best one approach-checked."""
+        base = [residuals(runs, (fit,))[3] for runs in self.runs]
+
+        def score(i: int) -> float:
+            return base[i] + APPROACH_PENALTY * len(self.approach.get(i, []))
+        while True:
+            order = sorted(range(len(self.cands)), key=score)
+            if self.args.no_approach or order[0] in self.approach:
+                return order
+            self.approach_of(order[0])
+
+    def score(self, i: int, fit: str) -> float:
+        return residuals(self.runs[i], (fit,))[3] + APPROACH_PENALTY * len(
+            self.approach.get(i, []))
+
+
 def _fmt(value) -> str:
+    if isinstance(value, float) and not math.isfinite(value):
+        return 'n/a'
     return f'{value:.4g}' if isinstance(value, float) else str(value)
+
+
+def candidate_text(cand: dict) -> str:
+    return (f"lag {cand['vehicle.fins.thrust_lag']:g} s, "
+            f"{cand['vehicle.fins.freq_rate_max']:g} Hz/s, "
+            f"{math.degrees(cand['vehicle.fins.deflection_rate_max']):.0f} deg/s, "
+            f"noise {cand['noise']}")
+
+
+def ranking_table(exp: Experiment, fit: str, predicted: str, order: list, top: int) -> str:
+    """Return the ``top`` candidates of a fit: score, residuals on both experiments."""
+    names = list(residuals([], (fit,))[0])
+    pnames = list(residuals([], (predicted,))[0])
+    head = (['rank', 'candidate', 'fit score', 'misses', 'rough', 'approach cells failing']
+            + [f'{n} (fit)' for n in names] + [f'{n} (predicted)' for n in pnames]
+            + ['predicted misses', 'tau_r at limit', 'theta_B at limit after landing'])
+    lines = ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
+    for rank, i in enumerate(order[:top], start=1):
+        res, bad, rough, _ = residuals(exp.runs[i], (fit,))
+        pres, pbad, _, _ = residuals(exp.runs[i], (predicted,))
+        yaw, defl = activity(exp.runs[i])
+        appr = (str(len(exp.approach[i])) if i in exp.approach else 'not run')
+        cells = ([str(rank), candidate_text(exp.cands[i]), f'{exp.score(i, fit):.3f}',
+                  str(bad), str(rough), appr] + [f'{res[n]:+.3f}' for n in names]
+                 + [f'{pres[n]:+.3f}' for n in pnames]
+                 + [str(pbad), f'{yaw:.2f}', 'n/a' if defl is None else f'{defl:.2f}'])
+        lines.append('| ' + ' | '.join(cells) + ' |')
+    return '\n'.join(lines)
+
+
+def holdout_table(exp: Experiment, i: int, fit: str, predicted: str) -> str:
+    """Return the best candidate's figures: the fitted experiment beside the predicted."""
+    rows = [('max error after landing, worst seed [m]', 'max_error_after_landing_m', max),
+            ('mean surge speed after landing [m/s]', 'mean_u_after_landing_mps', np.mean),
+            ('landing time, mean [s]', 'landing_time_s', np.mean),
+            ('initial error, mean [m]', 'initial_error_m', np.mean)]
+    head = ['figure', f'{fit} (fitted)', f'{predicted} (predicted)', 'paper N = 1 / N = 2']
+    paper = {'max_error_after_landing_m': '0.10 / 0.16', 'mean_u_after_landing_mps':
+             'u_d 0.08 / 0.06', 'landing_time_s': '-', 'initial_error_m': 'about 1.2 / -'}
+    lines = ['| ' + ' | '.join(head) + ' |', '|---|---|---|---|']
+    for label, key, reduce in rows:
+        cells = [label]
+        for name in (fit, predicted):
+            values = [r[key] for r in exp.runs[i] if r['scenario'] == name and r[key] is not None]
+            cells.append(f'{float(reduce(values)):.3f}' if values else 'n/a')
+        lines.append('| ' + ' | '.join(cells + [paper[key]]) + ' |')
+    for label, name in (('relative residuals (fit)', fit), ('relative residuals (predicted)',
+                                                            predicted)):
+        res, bad, rough, score = residuals(exp.runs[i], (name,))
+        text = ', '.join(f'{k.split(".")[1]} {v:+.3f}' for k, v in res.items())
+        lines.append(f'| {label} | {text if name == fit else ""} | '
+                     f'{text if name == predicted else ""} | runs missing a bound: {bad}, '
+                     f'rough landings: {rough}, score {score:.3f} |')
+    return '\n'.join(lines)
+
+
+def runs_table(exp: Experiment, i: int) -> str:
+    """Return every run of candidate ``i``: the per-seed figures."""
+    head = ['experiment', 'seed', 'landed', 'landing time [s]', 'max err after landing [m]',
+            'max err after first within 0.1 m [m]', 'mean u after landing [m/s]', 'reached']
+    lines = ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
+    for r in exp.runs[i]:
+        lines.append('| ' + ' | '.join([
+            r['scenario'], str(r['seed']), 'yes' if r['landed'] else 'no',
+            _fmt(r['landing_time_s']), _fmt(r['max_error_after_landing_m']),
+            _fmt(r['max_error_after_first_within_m']), _fmt(r['mean_u_after_landing_mps']),
+            'yes' if r['reached'] else 'no']) + ' |')
+    return '\n'.join(lines)
+
+
+def defaults_text(cand: dict) -> str:
+    """Say whether vehicle.yaml (the installed defaults) holds candidate ``cand``."""
+    from robcutt_bringup.scenario import load_scenario
+    vehicle = load_scenario('paper_n1').parameters['vehicle']
+    held = {'vehicle.fins.thrust_lag': vehicle['fins']['thrust_lag'],
+            'vehicle.fins.freq_rate_max': vehicle['fins']['freq_rate_max'],
+            'vehicle.fins.deflection_rate_max': vehicle['fins']['deflection_rate_max']}
+    same = all(math.isclose(held[k], cand[k], rel_tol=1e-9) for k in held)
+    noise = noise_values(cand['noise'])
+    same = same and all(math.isclose(float(vehicle['tracking'][k]), v, rel_tol=1e-9)
+                        for k, v in noise.items())
+    return (f'`robcutt_sim/config/vehicle.yaml` {"holds" if same else "does NOT hold"} '
+            f'this candidate ({candidate_text(cand)}).')
+
+
+def page_body(exp: Experiment, orders: dict, top: int) -> str:
+    parts = []
+    for fit, predicted in FITS:
+        order = orders[fit]
+        best = order[0]
+        parts += [f'## Fitted on {fit}, {predicted} predicted', '',
+                  f'Best candidate: {candidate_text(exp.cands[best])}.'
+                  + (' ' + defaults_text(exp.cands[best]) if fit == ADOPTED else ''), '',
+                  holdout_table(exp, best, fit, predicted), '', runs_table(exp, best), '',
+                  f'The {top} best candidates of this fit (residuals relative to the '
+                  "paper's figures; tau_r and theta_B at limit are printed, not scored):", '',
+                  ranking_table(exp, fit, predicted, order, top), '']
+    return '\n'.join(parts)
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = cli.parser('calibrate', __doc__, cli.BENCH_EXIT_CODES)
-    parser.add_argument('--seeds', type=cli.seed, nargs='+', default=[1, 2, 3, 4, 5],
-                        metavar='SEED', help='seeds run per scenario and candidate')
-    parser.add_argument('--workers', type=cli.positive_int, default=2,
-                        help='parallel processes')
+    parser.add_argument('--seeds', type=cli.seed, nargs='+', default=[1, 2, 3],
+                        metavar='SEED', help='seeds run per experiment and candidate')
     parser.add_argument('--no-approach', action='store_true',
                         help='skip the approach grid (N = 0..5, both handednesses, seeds 1-3)')
-    parser.add_argument('--json', metavar='PATH', help='also write every run and residual here')
+    parser.add_argument('--top', type=cli.positive_int, default=10,
+                        help='candidates listed per fit')
+    case_cache.add_options(parser, 'calibration')
     return parser
 
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    if not cli.output_file_ok(args.json, '--json', 'calibrate'):
+    try:
+        cache = case_cache.open_cache(args, 'calibrate')
+    except ValueError as exc:
+        print(f'calibrate: {exc}', file=sys.stderr)
         return cli.EXIT_USAGE
-    keys = list(GRID)
-    candidates = [dict(zip(keys, values)) for values in itertools.product(*GRID.values())]
-    jobs, owners = [], []
-    for i, cand in enumerate(candidates):
-        for name in PAPER:
-            for seed in args.seeds:
-                jobs.append((name, seed, candidate_overrides(cand)))
-                owners.append(i)
-    approach_jobs, approach_owners = [], []
-    if not args.no_approach:
-        from robcutt_bringup.analysis import approach_grid
-        for i, cand in enumerate(candidates):
-            for turns, hand in approach_grid.cells():
-                for seed in approach_grid.SEEDS:
-                    approach_jobs.append((turns, hand, seed, candidate_overrides(cand)))
-                    approach_owners.append(i)
     t0 = time.perf_counter()
-    with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        results = list(pool.map(run_metrics, jobs, chunksize=4))
-        approach = list(pool.map(run_approach, approach_jobs, chunksize=8))
+    exp = Experiment(args, cache)
+    exp.run_experiments()
+    orders = {fit: exp.rank(fit) for fit, _ in FITS}
+    body = page_body(exp, orders, args.top)
     wall = time.perf_counter() - t0
-    table = []
-    for i, cand in enumerate(candidates):
-        runs = [r for r, o in zip(results, owners) if o == i]
-        res, bad, rough, score = residuals(runs)
-        failing = approach_failures([r for r, o in zip(approach, approach_owners) if o == i])
-        score += APPROACH_PENALTY * len(failing)
-        table.append((score, i, cand, res, bad, rough, runs, failing))
-    table.sort(key=lambda row: row[0])
-    print(f'calibrate: {len(candidates)} candidates x {len(PAPER)} scenarios x seeds '
-          f'{args.seeds} = {len(jobs)} runs, + {len(approach_jobs)} approach-grid runs, '
-          f'in {wall:.0f} s wall ({args.workers} workers), '
-          f'{time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}, {os.uname().nodename}')
-    names = list(table[0][3])
-    short = {k: k.split('.')[-1] for k in keys}
-    print(f"{'score':>7s} {'miss':>4s} {'rough':>5s} {'appr':>4s}  " +
-          '  '.join(f'{short[k]:>19s}' for k in keys) + '  ' +
-          '  '.join(f'{n:>22s}' for n in names) + f"  {'tau_r@lim':>9s}  {'theta_B@lim':>11s}")
-    for score, _, cand, res, bad, rough, runs, failing in table:
-        yaw, defl = activity(runs)
-        appr = '-' if args.no_approach else str(len(failing))
-        print(f'{score:7.3f} {bad:4d} {rough:5d} {appr:>4s}  ' +
-              '  '.join(f'{_fmt(cand[k]):>19s}' for k in keys) +
-              '  ' + '  '.join(f'{res[n]:+22.3f}' for n in names) +
-              f"  {yaw:9.2f}  {'n/a' if defl is None else format(defl, '.2f'):>11s}")
-    print("miss: runs that do not land, reach the target or keep the paper's max error; "
-          'rough: runs that exceed 0.15 m after first coming within 0.1 m; '
-          'appr: failing cells of the approach grid (of 12); '
-          'tau_r@lim: share of the steps with the yaw moment at its limit (mean); '
-          'theta_B@lim: share of the time after landing with the deflection at a limit '
-          '(worst run); both printed, not scored')
-    best = table[0]
-    print('\nbest candidate: ' + ', '.join(f'{k} = {_fmt(v)}' for k, v in best[2].items()))
-    print('its runs:')
-    for cell, misses in best[7]:
-        print(f'  approach cell N = {cell[0]} {cell[1]}: ' + '; '.join(misses))
-    for r in best[6]:
-        print(f"  {r['scenario']} seed {r['seed']}: landed {r['landed']} at "
-              f"{r['landing_time_s']} s, max error after landing "
-              f"{r['max_error_after_landing_m']}, max after first within 0.1 m "
-              f"{r['max_error_after_first_within_m']}, mean u {r['mean_u_after_landing']}, "
-              f"reached {r['reached']}, max |deflection| {r['max_deflection_deg']:.1f} deg")
-    if args.json:
-        with open(args.json, 'w') as f:
-            json.dump([{'score': s, 'candidate': c, 'residuals': res, 'miss': b,
-                        'rough': ro, 'approach_failures': fail, 'runs': runs}
-                       for s, _, c, res, b, ro, runs, fail in table], f, indent=2)
+    print(command_header('calibrate', argv))
+    print(body)
+    print(f'{len(exp.cands)} candidates x {len(PAPER)} experiments x seeds {args.seeds}, '
+          f'approach grid run for {len(exp.approach)} candidates; {wall:.0f} s wall on '
+          f'{args.jobs} workers (cached runs included)')
+    if not args.no_page:
+        path = results_page.write_page(
+            'calibration', 'Calibration: fitted on one experiment, the other predicted',
+            results_page.command_text('calibrate', argv), body)
+        print(f'page: {path}')
     return 0
 
 
