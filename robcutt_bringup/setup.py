@@ -39,6 +39,8 @@ setup(
             'sweep = robcutt_bringup.bench.sweep:main',
             'stability = robcutt_bringup.analysis.stability:main',
             'calibrate = robcutt_bringup.analysis.calibrate:main',
+            'sensitivity = robcutt_bringup.analysis.sensitivity:main',
+            'bench_adrc_pid_range = robcutt_bringup.bench.adrc_pid_range:main',
             'bench_tune_pid = robcutt_bringup.bench.tune_pid:main',
         ],
     },

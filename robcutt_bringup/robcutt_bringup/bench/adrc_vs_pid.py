@@ -3,11 +3,15 @@
     bench_adrc_vs_pid [--scenarios paper_n1 paper_n2] [--seeds 1 2 3] [--jobs 2]
                       [--conditions none default current mass_damping+30 ...]
                       [--json PATH] [--time-limit S] [--guidance-mode paper|integral]
+                      [--tuning NAME]
 
 Runs every (scenario, condition, seed) twice in-process, once with ``algorithm: adrc``
-(the default) and once with ``algorithm: pid`` on all three channels (PID gains: the
-``pid:`` blocks of config/simulated_vehicle_gains.yaml), and prints one Markdown
-table. Conditions (``vehicle.*`` overrides; the controllers are never changed):
+(the default) and once with ``algorithm: pid`` on all three channels, and prints one
+Markdown table. Gains: the package defaults (Table I, and the ``pid:`` blocks of each
+controller's ``config/<node>.yaml``), or with ``--tuning NAME`` those of
+``robcutt_bringup/config/NAME.yaml`` over them (``simulated_vehicle_gains``,
+``unsaturated_gains``). Fixed gains only; ``bench_adrc_pid_range`` scales them.
+Conditions (``vehicle.*`` overrides; the controllers are never changed):
 
 * ``none``: ``disturbances.enabled=false`` (no forces, no current; noise stays);
 * ``default``: the scenario as it is (vehicle.yaml's disturbances: biases,
@@ -106,6 +110,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="simulated-time limit [s] (default: the scenario's)")
     parser.add_argument('--guidance-mode', default='paper', choices=MODES,
                         help='guidance.mode of every run (default: paper)')
+    parser.add_argument('--tuning', metavar='NAME', default=None,
+                        help='gain file of robcutt_bringup/config/ (default: the package '
+                             'defaults, Table I)')
     parser.add_argument('--json', metavar='PATH', help='also write every run and row here')
     return parser
 
@@ -125,7 +132,9 @@ def main(argv=None) -> int:
                         keys.append((scenario, condition, algorithm))
                         cases.append((scenario, seed,
                                       tuple(algorithm_overrides(algorithm) + extra),
-                                      args.time_limit))
+                                      args.time_limit, args.tuning))
+        if args.tuning:
+            load_scenario(args.scenarios[0], tuning=args.tuning)    # a bad name: exit 2
     except ValueError as exc:
         print(f'bench_adrc_vs_pid: {exc}', file=sys.stderr)
         return 2
@@ -136,7 +145,7 @@ def main(argv=None) -> int:
     print(markdown_table(rows))
     print(f'\n{len(cases)} runs (seeds {args.seeds}) in {wall:.0f} s wall on {args.jobs} '
           f'processes; in-process, default tracking noise in every condition; guidance '
-          f'mode {args.guidance_mode}.')
+          f"mode {args.guidance_mode}; gains {args.tuning or 'package defaults'}.")
     if args.json:
         runner.write_json(args.json, rows, results, wall,
                           key_names=('scenario', 'condition', 'algorithm'))

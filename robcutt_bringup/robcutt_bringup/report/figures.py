@@ -145,3 +145,45 @@ def write_figures(run: RunSeries, errors: np.ndarray, out_dir: str, threshold: f
         plt.close(fig)
         paths.append(path)
     return paths
+
+
+def fraction_heat_maps(panels: list, title: str, columns: int = 2):
+    """Heat maps of pass fractions in [0, 1], one panel per entry of ``panels``.
+
+    Each panel is a dict: ``title``, ``rows`` and ``cols`` (labels), ``values`` (rows x
+    cols, NaN for a cell not run) and optionally ``notes`` (rows x cols strings written in
+    the cells). Red is 0, green 1 (``RdYlGn``); returns the Figure.
+    """
+    n = len(panels)
+    rows = (n + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(5.2 * columns, 0.55 * max(
+        len(p['rows']) for p in panels) * rows + 1.6 * rows), squeeze=False)
+    image = None
+    for ax, panel in zip(axes.flat, panels):
+        values = np.asarray(panel['values'], dtype=float)
+        image = ax.imshow(np.ma.masked_invalid(values), cmap='RdYlGn', vmin=0.0, vmax=1.0,
+                          aspect='auto')
+        ax.set_xticks(range(len(panel['cols'])), panel['cols'])
+        ax.set_yticks(range(len(panel['rows'])), panel['rows'])
+        ax.set_title(panel['title'], fontsize=10)
+        notes = panel.get('notes')
+        for i in range(values.shape[0]):
+            for j in range(values.shape[1]):
+                text = notes[i][j] if notes is not None else (
+                    '' if np.isnan(values[i, j]) else f'{values[i, j]:.2f}')
+                ax.text(j, i, text, ha='center', va='center', fontsize=7)
+    for ax in list(axes.flat)[n:]:
+        ax.axis('off')
+    if image is not None:
+        fig.colorbar(image, ax=axes.ravel().tolist(), shrink=0.8,
+                     label='fraction of seeds within the bound')
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def save_figure(fig, path: str) -> str:
+    """Save ``fig`` as PNG at ``path`` (folders made), close it; returns the path."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
