@@ -4,10 +4,11 @@
 # Each value: [unit] value, (plausible range), source or derivation. The plant is an
 # estimate scaled from open small-vehicle models (Fossen's REMUS 100, published BlueROV2 and
 # VideoRay identifications, Lamb's added-mass factors; the paper's refs [24], [25], [27] are
-# not public). Values marked CALIBRATED were chosen by a run of `calibrate`
-# (robcutt_bringup.analysis.calibrate) within their range so that Table I reproduces the paper's two
-# experiments; the record, and how the latest fit ranks them, is
-# doc/calibration.md.
+# not public). Values marked CALIBRATED are the best candidate of `calibrate`
+# (robcutt_bringup.analysis.calibrate) fitted on experiment 1 (paper_n1's max error after
+# landing, mean surge speed and initial error) and the approach grid only, within their
+# ranges; experiment 2 is then predicted, not fitted. The record: doc/calibration.md and
+# doc/results/calibration.md.
 # Not written here: period, the control period h of Sec. VI (robcutt_common.control_rate,
 # or the scenario's period), and command_timeout (5 periods).
 /**:
@@ -39,22 +40,23 @@
       thrust_arm: 0.17      # [m] (0.14-0.2) y_f, thrust lines at +-0.17 m (half body width)
       heave_efficiency: 0.7 # [-] (0.5-0.9) kappa_z; Z = +kappa_z (T_L+T_R) sin(theta_B), z down
                             #     (paper's sign; the z-up form carries a minus)
-      thrust_lag: 0.05      # [s] (0.02-0.3) CALIBRATED first-order lag of each fin's thrust: the
-                            #     rays are servo-driven, so a new frequency is on the fin within
-                            #     a servo update and the wake settles in a fraction of a wave
-                            #     period; Table I's 4-5 rad/s loops need it < ~0.15 s (`stability`)
+      thrust_lag: 0.05      # [s] (0.02-0.3) CALIBRATED (exp. 1) first-order lag of each fin's
+                            #     thrust: the rays are servo-driven, so a new frequency is on
+                            #     the fin within a servo update and the wake settles in a
+                            #     fraction of a wave period; Table I's 4-5 rad/s loops need it < ~0.15 s (`stability`)
       ripple_amplitude: 0.0 # [-] (0-0.3) relative thrust ripple at 2F (off)
       freq_max: 2.5         # [Hz] (2-3) |F| limit of the ray servos
-      freq_rate_max: 2.5    # [Hz/s] (2-20) CALIBRATED frequency rate limit of the ray servos'
-                            #     sinusoid generator (a 1 Hz change within 0.4 s, about half a
+      freq_rate_max: 2.5    # [Hz/s] (2-20) CALIBRATED (exp. 1) frequency rate limit of the ray
+                            #     servos' sinusoid generator (a 1 Hz change within 0.4 s, about half a
                             #     wave period at cruise)
       amplitude_min: 0.5235987755982988  # [rad] 30 deg: the paper keeps A = 30 deg (Sec. VI)
       amplitude_max: 0.5235987755982988  # [rad] 30 deg
       phase_min: 0.5235987755982988      # [rad] 30 deg (n >= 0.75; below ~2/3 wave, mostly heave)
       phase_max: 1.0471975511965976      # [rad] 60 deg
       deflection_max: 0.5235987755982988 # [rad] 30 deg, |theta_B| (Sec. VI: within +-30 deg)
-      deflection_rate_max: 2.0943951023931953  # [rad/s] 120 deg/s (1-6 rad/s) CALIBRATED slew of
-                            #     the fin-base servo turning the whole fin under load
+      deflection_rate_max: 1.0471975511965976  # [rad/s] 60 deg/s (1-6 rad/s) CALIBRATED
+                            #     (exp. 1) slew of the fin-base servo turning the whole fin
+                            #     under load
       phase_initial: 0.6981317007977318  # [rad] 40 deg: n = 1, where K_T is given
 
     disturbances:           # tuples ordered (surge, sway, heave, yaw) [N, N, N, N m]
@@ -74,19 +76,20 @@
       current_direction_corr_time: 60.0    # [s] slow variation (estimate)
 
     tracking:               # global visual tracking system, paper Sec. VI
-      sigma_xy: 0.002       # [m] (0.3-10 mm) CALIBRATED: overhead camera over the 5 x 4 m pool,
-                            #     ~2.6 mm/px at 1920 px, sub-pixel marker centroid 0.1-1 px
-      sigma_z: 0.002        # [m] (0.2-5 mm) CALIBRATED: depth of the marker (stereo, or an
-                            #     onboard pressure sensor: 0.2 mbar = 2 mm resolution)
-      sigma_psi: 0.008726646259971648 # [rad] 0.5 deg (0.1-2 deg) CALIBRATED: two markers
-                            #     ~0.4 m apart with 2 mm noise give ~0.4 deg
-      latency: 0.05         # [s] (30-100 ms) CALIBRATED: one 20 Hz frame + processing
+      sigma_xy: 0.001       # [m] (0.3-10 mm) CALIBRATED (exp. 1): overhead camera over the 5 x 4 m
+                            #     pool, ~2.6 mm/px at 1920 px, marker centroid to 0.4 px
+      sigma_z: 0.001        # [m] (0.2-5 mm) CALIBRATED (exp. 1): depth of the marker (stereo, or
+                            #     an onboard pressure sensor: 0.1 mbar = 1 mm resolution)
+      sigma_psi: 0.004363323129985824 # [rad] 0.25 deg (0.1-2 deg) CALIBRATED (exp. 1):
+                            #     two markers ~0.4 m apart with 1 mm noise give ~0.2 deg
+      latency: 0.05         # [s] (30-100 ms) CALIBRATED (exp. 1): one 20 Hz frame + processing
       dropout_probability: 0.01   # [-] notes: ~1 % dropouts
       burst_probability: 0.0      # [-] dropout bursts off
       burst_duration: 0.5         # [s] length of a burst when on
       outlier_probability: 0.0    # [-] xy outliers off
       outlier_sigma: 0.05         # [m] extra xy error of an outlier when on
-      velocity_filter_time_constant: 0.1  # [s] (0-0.3) low-pass on differenced velocities
+      velocity_filter_time_constant: 0.1  # [s] (0-0.3) CALIBRATED (exp. 1) low-pass on the
+                                          #     differenced velocities
                                           #     (0 = the paper's plain backward difference,
                                           #     Fig. 11); 0.1 s keeps the surge loop's phase
                                           #     margin (`stability`: 0.3 s makes it unstable)

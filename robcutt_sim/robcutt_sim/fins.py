@@ -93,7 +93,7 @@ class FinParams:
                              min_exclusive=True)
     deflection_max: float = param(30.0 * _DEG, 'limit on |theta_B| (Sec. VI: +-30 deg)', 'rad',
                                   min=0.0)
-    deflection_rate_max: float = param(120.0 * _DEG, 'slew limit of theta_B (fin-base servo '
+    deflection_rate_max: float = param(60.0 * _DEG, 'slew limit of theta_B (fin-base servo '
                                        'under load, 1-6 rad/s, calibrated)', 'rad/s',
                                        min=0.0, min_exclusive=True)
     phase_initial: float = param(40.0 * _DEG, 'phi at reset (n = 1 wave at N_r = 10)', 'rad',

@@ -43,11 +43,11 @@ _TWO_PI = 2.0 * math.pi
 class TrackingParams:
     """Noise, latency and dropouts of the tracking system (notes: simulator-parameters.md)."""
 
-    sigma_xy: float = param(0.002, 'position noise std in x and y (0.3-10 mm, calibrated)',
+    sigma_xy: float = param(0.001, 'position noise std in x and y (0.3-10 mm, calibrated)',
                             'm',
                             min=0.0)
-    sigma_z: float = param(0.002, 'depth noise std (0.2-5 mm, calibrated)', 'm', min=0.0)
-    sigma_psi: float = param(0.5 * _DEG, 'heading noise std (0.1-2 deg, calibrated)', 'rad',
+    sigma_z: float = param(0.001, 'depth noise std (0.2-5 mm, calibrated)', 'm', min=0.0)
+    sigma_psi: float = param(0.25 * _DEG, 'heading noise std (0.1-2 deg, calibrated)', 'rad',
                              min=0.0)
     latency: float = param(0.05, 'age of the pose when delivered (30-100 ms)', 's',
                            min=0.0)
