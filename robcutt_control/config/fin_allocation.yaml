@@ -20,8 +20,8 @@
     heave_efficiency: 0.7      # design model kappa_z
     cruise_frequency: 0.75     # cruise frequency, first frequency term [Hz]
     cruise_speed: 0.074        # cruise speed at cruise_frequency [m/s]
-    freq_rate_max: 2.5         # rate limit of each frequency command, = the fin driver's [Hz/s]
-    deflection_rate_max: 1.0471975511965976  # 60 deg/s, = the fin driver's slew limit [rad/s]
+    freq_rate_max: 5.0         # rate limit of each frequency command, = the fin driver's [Hz/s]
+    deflection_rate_max: 2.0943951023931953  # 120 deg/s, = the fin driver's slew limit [rad/s]
     wave_reversal: true        # negative surge demand reverses the common wave (braking)
     deflection_fade_thrust: 0.05  # |S| below which theta_B fades to 0: sin = H S/(S^2+S0^2) [N]
     surge_priority: 0.5        # surge demand fraction yielded to yaw/heave (principle 3)

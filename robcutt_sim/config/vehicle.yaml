@@ -46,15 +46,15 @@
                             #     fraction of a wave period; Table I's 4-5 rad/s loops need it < ~0.15 s (`stability`)
       ripple_amplitude: 0.0 # [-] (0-0.3) relative thrust ripple at 2F (off)
       freq_max: 2.5         # [Hz] (2-3) |F| limit of the ray servos
-      freq_rate_max: 2.5    # [Hz/s] (2-20) CALIBRATED (exp. 1) frequency rate limit of the ray
-                            #     servos' sinusoid generator (a 1 Hz change within 0.4 s, about half a
-                            #     wave period at cruise)
+      freq_rate_max: 5.0    # [Hz/s] (2-20) CALIBRATED (exp. 1) frequency rate limit of the ray
+                            #     servos' sinusoid generator (a 1 Hz change within 0.2 s, about a
+                            #     quarter wave period at cruise)
       amplitude_min: 0.5235987755982988  # [rad] 30 deg: the paper keeps A = 30 deg (Sec. VI)
       amplitude_max: 0.5235987755982988  # [rad] 30 deg
       phase_min: 0.5235987755982988      # [rad] 30 deg (n >= 0.75; below ~2/3 wave, mostly heave)
       phase_max: 1.0471975511965976      # [rad] 60 deg
       deflection_max: 0.5235987755982988 # [rad] 30 deg, |theta_B| (Sec. VI: within +-30 deg)
-      deflection_rate_max: 1.0471975511965976  # [rad/s] 60 deg/s (1-6 rad/s) CALIBRATED
+      deflection_rate_max: 2.0943951023931953  # [rad/s] 120 deg/s (1-6 rad/s) CALIBRATED
                             #     (exp. 1) slew of the fin-base servo turning the whole fin
                             #     under load
       phase_initial: 0.6981317007977318  # [rad] 40 deg: n = 1, where K_T is given

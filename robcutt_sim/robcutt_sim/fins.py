@@ -80,7 +80,7 @@ class FinParams:
                               's', min=0.0)
     ripple_amplitude: float = param(0.0, 'relative thrust ripple at 2F', '', min=0.0, max=1.0)
     freq_max: float = param(2.5, 'limit on |F_L|, |F_R| (ray servos, 2-3)', 'Hz', min=0.0)
-    freq_rate_max: float = param(2.5, 'rate limit of each fin frequency (2-20, calibrated)',
+    freq_rate_max: float = param(5.0, 'rate limit of each fin frequency (2-20, calibrated)',
                                  'Hz/s',
                                  min=0.0, min_exclusive=True)
     amplitude_min: float = param(30.0 * _DEG, 'lower clip of the wave amplitude A', 'rad',
@@ -93,7 +93,7 @@ class FinParams:
                              min_exclusive=True)
     deflection_max: float = param(30.0 * _DEG, 'limit on |theta_B| (Sec. VI: +-30 deg)', 'rad',
                                   min=0.0)
-    deflection_rate_max: float = param(60.0 * _DEG, 'slew limit of theta_B (fin-base servo '
+    deflection_rate_max: float = param(120.0 * _DEG, 'slew limit of theta_B (fin-base servo '
                                        'under load, 1-6 rad/s, calibrated)', 'rad/s',
                                        min=0.0, min_exclusive=True)
     phase_initial: float = param(40.0 * _DEG, 'phi at reset (n = 1 wave at N_r = 10)', 'rad',

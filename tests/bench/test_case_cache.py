@@ -25,7 +25,8 @@ def test_a_second_call_takes_every_run_from_the_cache(tmp_path, monkeypatch):
     calls = []
     monkeypatch.setattr(case_cache, 'run_many', _fake_run_many(calls))
     path = tmp_path / 'sub' / 'c.jsonl'
-    cases = [('paper_n1', 1, ('a=1',)), ('paper_n1', 2, ('a=1',)), ('paper_n1', 1, ('a=1',))]
+    cases = [('paper_n1', 1, ('guidance.lookahead=0.3',)), ('paper_n1', 2, ('guidance.lookahead=0.3',)),
+             ('paper_n1', 1, ('guidance.lookahead=0.3',))]
     first = case_cache.run_cached(cases, case_cache.CaseCache(str(path)))
     assert [r['value'] for r in first] == [10, 20, 10]
     assert len(calls) == 1 and len(calls[0]) == 2          # the repeated case ran once
@@ -35,6 +36,15 @@ def test_a_second_call_takes_every_run_from_the_cache(tmp_path, monkeypatch):
     assert calls[1] == [('paper_n2', 3, ())]                # only the new one ran
     lines = [json.loads(line) for line in path.read_text().splitlines()]
     assert len(lines) == 3 and {line['code'] for line in lines} == {case_cache.fingerprint()}
+
+
+def test_the_key_holds_the_parameters_the_case_runs_with():
+    # a default written out is the same case; a value that reaches the run is not
+    same = case_cache.case_key(('paper_n1', 1, ('guidance.lookahead=0.3',)))
+    assert same.split(', "')[-1] == case_cache.case_key(('paper_n1', 1, ())).split(', "')[-1]
+    assert case_cache.case_key(('paper_n1', 1, ('guidance.lookahead=0.4',))) != same
+    assert case_cache.case_key(('paper_n1', 1, (), None, 'tracking_conservative')) != \
+        case_cache.case_key(('paper_n1', 1, ()))
 
 
 def test_lines_of_other_code_or_cut_short_are_ignored(tmp_path, monkeypatch):

@@ -132,6 +132,18 @@ def test_each_fit_scores_its_own_experiment_and_checks_the_approach_lazily():
     assert _Exp(errors, {1}, no_approach=True).rank('paper_n1') == [1, 0, 2]
 
 
+def test_fin_values_that_miss_a_bound_on_the_conservative_noise_are_penalised():
+    cands = cal.candidates()
+    exp = _Exp([(0.05, 0.05)] * len(cands), failing=set())
+    exp.cands = cands
+    low = cands.index({**cands[0], 'noise': 'low'})
+    cons = cands.index({**cands[0], 'noise': 'conservative'})
+    exp.runs[cons] = [_run('paper_n1', 1, 0.11, 0.08), _run('paper_n2', 1, 0.05, 0.06)]
+    assert exp.robust_misses(low, 'paper_n1') == 1 and exp.robust_misses(low, 'paper_n2') == 0
+    assert exp.robust_misses(cons, 'paper_n1') == 0          # its own miss counts already
+    assert exp.score(low, 'paper_n1') >= cal.ROBUST_PENALTY
+
+
 def test_approach_failures_group_the_runs_by_cell():
     """run_case results of the approach grid, read through approach_grid.metrics_of."""
     from robcutt_bringup.analysis import approach_grid

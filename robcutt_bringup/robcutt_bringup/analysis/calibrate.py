@@ -4,10 +4,10 @@ The paper reports behaviour, not plant numbers (Sec. VI, Figs. 9-17). Every cand
 ``GRID`` (thrust lag, fin frequency rate limit, deflection slew, tracking noise) runs
 Table I on both experiments. Each fit of ``FITS`` scores the candidates on its fit
 experiment alone (relative residuals of the worst max error after landing, of the mean
-surge speed after landing and, for experiment 1, of the initial error; hard bounds) and on
-the approach grid (``analysis.approach_grid``, run for the leading candidates until the
-best has passed or failed it); the best candidate's figures on the other experiment are
-its prediction, not refitted. ``robcutt_sim/config/vehicle.yaml`` holds the best of the fit
+surge speed after landing and, for experiment 1, of the initial error; hard bounds, met
+by the same fin values on the conservative noise too) and on the approach grid
+(``analysis.approach_grid``, run for the leading candidates until the best has passed or
+failed it); the best candidate's figures on the other experiment are its prediction. ``robcutt_sim/config/vehicle.yaml`` holds the best of the fit
 on experiment 1 (``ADOPTED``), written there by hand. Runs are cached
 (``bench.case_cache``), so an interrupted fit resumes; the tables go to
 ``doc/results/calibration.md``. Method and score: ``doc/calibration.md``.
@@ -32,6 +32,7 @@ REENTRY_BOUND = 0.15         # [m] no excursion beyond this after first within 0
 PENALTY = 10.0               # per run that misses a paper bound (lands, reaches, max error)
 ROUGH_PENALTY = 1.0          # per run whose landing is not smooth (re-entry beyond 0.15 m)
 APPROACH_PENALTY = 10.0      # per failing cell of the approach grid (a hard bound)
+ROBUST_PENALTY = 10.0        # per fit-experiment run missing a bound on the conservative noise
 FITS = (('paper_n1', 'paper_n2'), ('paper_n2', 'paper_n1'))   # (fitted on, predicted)
 ADOPTED = 'paper_n1'         # vehicle.yaml holds the best of the fit on this experiment
 
@@ -176,21 +177,31 @@ class Experiment:
                  for (t, h, s), r in zip(cells, results)])
         return self.approach[i]
 
-    def rank(self, fit: str) -> list:
-        """Candidate indices by their fit score on ``fit``, the best one approach-checked."""
-        base = [residuals(runs, (fit,))[3] for runs in self.runs]
+    def robust_misses(self, i: int, fit: str) -> int:
+        """Return the runs of ``fit`` missing a bound with ``i``'s fin values, conservative noise.
 
-        def score(i: int) -> float:
-            return base[i] + APPROACH_PENALTY * len(self.approach.get(i, []))
+        Those are the runs of the sibling candidate; 0 for a conservative candidate,
+        whose own misses count already.
+        """
+        cand = self.cands[i]
+        if cand.get('noise', 'conservative') == 'conservative':
+            return 0
+        sibling = self.cands.index({**cand, 'noise': 'conservative'})
+        return residuals(self.runs[sibling], (fit,))[1]
+
+    def score(self, i: int, fit: str) -> float:
+        """Candidate ``i``'s score on ``fit``: residuals, bounds, robustness, approach grid."""
+        return (residuals(self.runs[i], (fit,))[3]
+                + ROBUST_PENALTY * self.robust_misses(i, fit)
+                + APPROACH_PENALTY * len(self.approach.get(i, [])))
+
+    def rank(self, fit: str) -> list:
+        """Candidate indices by their score on ``fit``, the best one approach-checked."""
         while True:
-            order = sorted(range(len(self.cands)), key=score)
+            order = sorted(range(len(self.cands)), key=lambda i: self.score(i, fit))
             if self.args.no_approach or order[0] in self.approach:
                 return order
             self.approach_of(order[0])
-
-    def score(self, i: int, fit: str) -> float:
-        return residuals(self.runs[i], (fit,))[3] + APPROACH_PENALTY * len(
-            self.approach.get(i, []))
 
 
 def _fmt(value) -> str:
@@ -210,7 +221,8 @@ def ranking_table(exp: Experiment, fit: str, predicted: str, order: list, top: i
     """Return the ``top`` candidates of a fit: score, residuals on both experiments."""
     names = list(residuals([], (fit,))[0])
     pnames = list(residuals([], (predicted,))[0])
-    head = (['rank', 'candidate', 'fit score', 'misses', 'rough', 'approach cells failing']
+    head = (['rank', 'candidate', 'fit score', 'misses', 'rough',
+             'misses on the conservative noise', 'approach cells failing']
             + [f'{n} (fit)' for n in names] + [f'{n} (predicted)' for n in pnames]
             + ['predicted misses', 'tau_r at limit', 'theta_B at limit after landing'])
     lines = ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
@@ -220,7 +232,8 @@ def ranking_table(exp: Experiment, fit: str, predicted: str, order: list, top: i
         yaw, defl = activity(exp.runs[i])
         appr = (str(len(exp.approach[i])) if i in exp.approach else 'not run')
         cells = ([str(rank), candidate_text(exp.cands[i]), f'{exp.score(i, fit):.3f}',
-                  str(bad), str(rough), appr] + [f'{res[n]:+.3f}' for n in names]
+                  str(bad), str(rough), str(exp.robust_misses(i, fit)), appr]
+                 + [f'{res[n]:+.3f}' for n in names]
                  + [f'{pres[n]:+.3f}' for n in pnames]
                  + [str(pbad), f'{yaw:.2f}', 'n/a' if defl is None else f'{defl:.2f}'])
         lines.append('| ' + ' | '.join(cells) + ' |')

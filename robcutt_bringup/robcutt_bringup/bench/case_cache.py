@@ -5,49 +5,46 @@ A long experiment (``calibrate``, ``sensitivity``, ``bench_adrc_pid_range``) map
 completes, as one JSON line of a cache file; run again, the experiment takes the runs it
 finds there and computes only the others, so an interrupted sweep resumes where it
 stopped and a finished one re-renders its page at once. A line is used only when its
-``code`` fingerprint equals this installation's: a hash of the installed robcutt
-packages' Python sources and of their config and scenario files, so a change of any
-algorithm or default invalidates the cache (the case itself is the rest of the key).
+``code`` fingerprint equals this installation's: a hash of the modules a run loads and
+of every config and scenario file, so a change of any algorithm or default invalidates
+the cache, and a change of the scripts that only read results does not (the case
+itself is the rest of the key).
 """
 from __future__ import annotations
 
 import functools
 import hashlib
-import importlib.util
 import json
 import os
+import subprocess
+import sys
 from typing import Callable, Sequence
 
 from robcutt_bringup.bench.runner import run_many
 
-PACKAGES = ('robcutt_common', 'robcutt_guidance', 'robcutt_control', 'robcutt_sim',
-            'robcutt_bringup')
-SHARE_PACKAGES = ('robcutt_guidance', 'robcutt_control', 'robcutt_sim', 'robcutt_bringup')
 DEFAULT_DIR = os.path.join('runs', 'cache')     # under the working directory (git-ignored)
-
-
-def _files_under(top: str, suffixes: tuple) -> list:
-    out = []
-    for root, dirs, files in os.walk(top):
-        dirs[:] = sorted(d for d in dirs if d != '__pycache__')
-        out += [os.path.join(root, f) for f in sorted(files) if f.endswith(suffixes)]
-    return out
+# Run a short in-process run in a fresh interpreter and list the robcutt modules it loaded:
+# the code a run_case result depends on (not the scripts that read the results).
+_MODULES = ('import json, sys\n'
+            'from robcutt_bringup.bench.runner import run_case\n'
+            "run_case('paper_n1', 1, (), 0.1)\n"
+            "print(json.dumps(sorted(m.__file__ for n, m in list(sys.modules.items())\n"
+            "                        if n.split('.')[0].startswith('robcutt')\n"
+            "                        and getattr(m, '__file__', None))))")
 
 
 @functools.lru_cache(maxsize=1)
 def fingerprint() -> str:
-    """Return a short hash of the installed packages' sources, configs and scenarios."""
-    from ament_index_python.packages import get_package_share_directory
+    """Return a short hash of the code a run depends on.
+
+    The modules are those a short ``run_case`` loads in a fresh interpreter, so a change
+    of an experiment script (which only reads results) keeps the cache valid. The
+    parameter files enter each key through the case's merged parameters (:func:`case_key`).
+    """
+    out = subprocess.run([sys.executable, '-c', _MODULES], capture_output=True, text=True,
+                         check=True, timeout=300)
+    paths = json.loads(out.stdout.strip().splitlines()[-1])
     digest = hashlib.sha256()
-    paths = []
-    for name in PACKAGES:
-        spec = importlib.util.find_spec(name)
-        if spec is not None and spec.submodule_search_locations:
-            paths += _files_under(list(spec.submodule_search_locations)[0], ('.py',))
-    for name in SHARE_PACKAGES:
-        share = get_package_share_directory(name)
-        for sub in ('config', 'scenarios'):
-            paths += _files_under(os.path.join(share, sub), ('.yaml',))
     for path in paths:
         digest.update(os.path.basename(path).encode())
         with open(path, 'rb') as f:
@@ -56,8 +53,24 @@ def fingerprint() -> str:
 
 
 def case_key(case: Sequence) -> str:
-    """Return the cache key of a ``run_case`` argument tuple (JSON, order kept)."""
-    return json.dumps([list(c) if isinstance(c, (list, tuple)) else c for c in case])
+    """Return the cache key of a ``run_case`` argument tuple.
+
+    The arguments (JSON, order kept) and a hash of the parameters the case runs with
+    (``load_scenario`` of its scenario, overrides, time limit and tuning file), so a
+    change of a config or scenario file that reaches the case invalidates it, and one
+    that does not (a value every case overrides) keeps it.
+    """
+    import dataclasses
+
+    from robcutt_bringup.scenario import load_scenario
+    args = [list(c) if isinstance(c, (list, tuple)) else c for c in case]
+    overrides = case[2] if len(case) > 2 else ()
+    time_limit = case[3] if len(case) > 3 else None
+    tuning = case[4] if len(case) > 4 else None
+    sc = load_scenario(case[0], list(overrides), time_limit=time_limit, tuning=tuning)
+    params = json.dumps([sc.parameters, sc.time_limit, sc.period,
+                         dataclasses.asdict(sc.metrics)], sort_keys=True, default=repr)
+    return json.dumps([args, hashlib.sha256(params.encode()).hexdigest()[:16]])
 
 
 class CaseCache:
@@ -75,11 +88,12 @@ class CaseCache:
                     if isinstance(entry, dict) and entry.get('code') == self.code:
                         self.runs[entry['key']] = entry['result']
 
-    def get(self, case: Sequence):
-        return self.runs.get(case_key(case))
+    def get(self, key: str):
+        """Return the cached result of the case with this :func:`case_key`, or None."""
+        return self.runs.get(key)
 
-    def put(self, case: Sequence, result: dict) -> None:
-        key = case_key(case)
+    def put(self, key: str, result: dict) -> None:
+        """Keep ``result`` under ``key`` (in memory and as a line of the file)."""
         self.runs[key] = result
         if not self.path:
             return
@@ -103,19 +117,20 @@ def run_cached(cases: Sequence[tuple], cache: CaseCache, jobs: int | None = None
     (``todo``: the runs this call computes). Results are in the order of ``cases``.
     """
     cases = [tuple(c) for c in cases]
-    results = [cache.get(c) for c in cases]
+    keys = [case_key(c) for c in cases]
+    results = [cache.get(k) for k in keys]
     todo: dict = {}                       # key of a missing run -> its indices in cases
     for i, r in enumerate(results):
         if r is None:
-            todo.setdefault(case_key(cases[i]), []).append(i)
+            todo.setdefault(keys[i], []).append(i)
     if not todo:
         return results
     first = [indices[0] for indices in todo.values()]     # each missing run once
 
     def done(n: int, total: int, index: int, result: dict) -> None:
-        case = cases[first[index]]
-        cache.put(case, result)
-        for i in todo[case_key(case)]:
+        key = keys[first[index]]
+        cache.put(key, result)
+        for i in todo[key]:
             results[i] = result
         if progress is not None:
             progress(n, total, result)
@@ -126,7 +141,6 @@ def run_cached(cases: Sequence[tuple], cache: CaseCache, jobs: int | None = None
 
 def progress_printer(name: str, stream=None) -> Callable[[int, int, dict], None]:
     """Return a ``progress`` callback printing ``name: done/todo  scenario seed  wall``."""
-    import sys
     import time
     stream = stream or sys.stderr
     t0 = time.perf_counter()
