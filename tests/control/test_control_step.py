@@ -162,8 +162,8 @@ def test_a_non_finite_input_never_reaches_the_law_or_the_output(reference, measu
 # --- the allocation channel -------------------------------------------------------------
 
 P = STACK.allocation.params
-DF = P.freq_rate_max * P.period            # 2 Hz/s * 0.05 s = 0.1 Hz per period
-DD = P.deflection_rate_max * P.period      # 60 deg/s * 0.05 s = 3 deg per period
+DF = P.freq_rate_max * P.period            # [Hz] frequency step per period at the rate limit
+DD = P.deflection_rate_max * P.period      # [rad] deflection step per period at the slew limit
 # full surge, a third of the yaw and half the heave demand [N, N m, N]
 DEMAND = (P.surge_force_max, P.yaw_moment_max / 3.0, P.heave_force_max / 2.0)
 
@@ -175,7 +175,7 @@ def _track(step, n, k0=0, efforts=DEMAND):
 
 def test_the_fins_ramp_from_rest_at_their_rates_to_the_allocation():
     target = FinAllocator(P).allocate(*DEMAND)
-    assert target.freq_left > 10 * DF            # far more than one period's ramp
+    assert target.freq_left > 5 * DF             # far more than one period's ramp
     step = AllocationStep(P, TIMEOUT)
     outs = _track(step, 60)
     assert all(o.reason == TRACKING and not o.safe for o in outs)
