@@ -42,6 +42,8 @@ setup(
             'sensitivity = robcutt_bringup.analysis.sensitivity:main',
             'bench_adrc_pid_range = robcutt_bringup.bench.adrc_pid_range:main',
             'bench_tune_pid = robcutt_bringup.bench.tune_pid:main',
+            'bench_paper_experiments = robcutt_bringup.bench.paper_experiments:main',
+            'bench_approach = robcutt_bringup.bench.approach:main',
         ],
     },
 )

@@ -2,24 +2,27 @@
 import dataclasses
 import itertools
 import math
-import time
 from pathlib import Path
+import time
 
 import numpy as np
 import pytest
-import yaml
-
 from robcutt_common.control_rate import CONTROL_PERIOD
 from robcutt_common.fin import FinSetpoint
 from robcutt_common.spec import algorithm_parameters, from_mapping, ros_parameters
 from robcutt_control.allocation import AllocationParams, FinAllocator
-from robcutt_control.allocation.fuzzy import (
-    MamdaniEngine, OutputVariable, Rule, triangular_partition)
-from robcutt_control.allocation.rules import IN_TERMS, format_rule_table, model_forces
-from robcutt_control.defaults import (INPUT_SCALES, allocation_defaults, config_path,
-                                      controller_defaults)
+from robcutt_control.allocation.fuzzy import (MamdaniEngine, OutputVariable, Rule,
+                                              triangular_partition)
+from robcutt_control.allocation.rules import format_rule_table, IN_TERMS, model_forces
+from robcutt_control.defaults import (allocation_defaults, config_path, controller_defaults,
+                                      INPUT_SCALES, RATE_LIMITS)
+from robcutt_sim.defaults import vehicle_defaults
+import yaml
 
-P = AllocationParams()
+# The input scales these tests were written on (not the package's, which derive from the
+# controllers' effort limits: 'config-file' below)
+TEST_SCALES = {'surge_force_max': 1.0, 'yaw_moment_max': 0.3, 'heave_force_max': 0.6}
+P = allocation_defaults(**TEST_SCALES)
 FL, FR, A, PHI, TH = range(5)
 
 
@@ -74,20 +77,27 @@ def test_engine_rejects_unknown_terms():
 
 
 # ---------------------------------------------------------------- parameters, rule base
-def test_config_file_leaves_the_input_scales_to_the_controllers():
-    """The allocation's input scales are derived: the file does not hold them, and the
-    package defaults (a node started without a params file) take each controller's
-    effort_max; the period and stale timeout come from robcutt_common.control_rate."""
+def test_config_file_leaves_the_derived_parameters_to_their_sources():
+    """The allocation's input scales and rate limits are derived.
+
+    The file does not hold them, and the package defaults (a node started without a params
+    file) take each controller's effort_max and the fin driver's rate limits (vehicle.fins);
+    the period and stale timeout come from robcutt_common.control_rate.
+    """
     doc = yaml.safe_load(Path(config_path('fin_allocation')).read_text())
     params = ros_parameters(doc)
-    assert not set(INPUT_SCALES) & set(params)
+    assert not (set(INPUT_SCALES) | set(RATE_LIMITS)) & set(params)
     assert 'period' not in params and 'stale_timeout' not in params.get('node', {})
     defaults = allocation_defaults()
     for key, node in INPUT_SCALES.items():
         assert getattr(defaults, key) == controller_defaults(node.split('_')[0]).effort_max
+    fins = vehicle_defaults().fins
+    assert (defaults.freq_rate_max, defaults.deflection_rate_max) == \
+        (fins.freq_rate_max, fins.deflection_rate_max) == (2.5, math.radians(120.0))
     assert defaults.period == CONTROL_PERIOD
-    assert dataclasses.replace(defaults, **{k: getattr(P, k) for k in INPUT_SCALES}) == \
-        from_mapping(AllocationParams, algorithm_parameters(params))
+    derived = {k: getattr(defaults, k) for k in (*INPUT_SCALES, *RATE_LIMITS)}
+    assert defaults == from_mapping(AllocationParams, {**algorithm_parameters(params),
+                                                       **derived})
 
 
 @pytest.mark.parametrize('kwargs, match', [
@@ -165,8 +175,8 @@ def test_single_evaluation_is_fast(alloc):
 # ---------------------------------------------------------------- principle 1: heave
 def _fin_heave(y, speed):
     """Z [N] of the simulator's fin model (robcutt_sim.fins) for allocator outputs y."""
-    from robcutt_sim.fins import FinParams, fin_thrust
-    fp = FinParams()
+    from robcutt_sim.fins import fin_thrust
+    fp = vehicle_defaults().fins
     total = (fin_thrust(y[:, FL], y[:, A], y[:, PHI], speed, fp)
              + fin_thrust(y[:, FR], y[:, A], y[:, PHI], speed, fp))
     return fp.heave_efficiency * total * np.sin(y[:, TH])
@@ -180,14 +190,16 @@ def _file_params():
 
 
 @pytest.fixture(scope='module', params=list(itertools.product(
-    ['code-defaults', 'config-file', 'small-heave'], ['reversal', 'forward-only'])),
+    ['test-scales', 'config-file', 'small-heave'], ['reversal', 'forward-only'])),
     ids=lambda v: '-'.join(v))
 def heave_grid(request):
-    """41^3 demands within the input scales and the allocation, for three sets of scales
-    (the code's, the parameter file's, a small heave scale of 0.3 N), with and without
-    the reversal of the common wave."""
+    """41^3 demands within the input scales and the allocation, for three sets of scales.
+
+    The scales: the tests', the parameter files', a small heave scale of 0.3 N; with and
+    without the reversal of the common wave.
+    """
     scales, mode = request.param
-    p = {'code-defaults': P, 'config-file': _file_params(),
+    p = {'test-scales': P, 'config-file': _file_params(),
          'small-heave': dataclasses.replace(P, **OLD_TUNED_SCALES)}[scales]
     p = dataclasses.replace(p, wave_reversal=(mode == 'reversal'))
     g = np.linspace(-1.0, 1.0, 41)
@@ -199,8 +211,10 @@ def heave_grid(request):
 
 @pytest.mark.slow
 def test_heave_has_the_demanded_sign_through_the_fin_model(heave_grid):
-    """At the design (cruise) speed every nonzero heave demand gives a heave force of its
-    sign, with or without wave reversal (sin theta_B has the sign of H S)."""
+    """At the design (cruise) speed every nonzero heave demand gives a heave force of its sign.
+
+    With or without wave reversal (sin theta_B has the sign of H S).
+    """
     p, _, tw, y = heave_grid
     nz = tw.ravel() != 0.0
     z = _fin_heave(y, p.cruise_speed)
@@ -210,11 +224,13 @@ def test_heave_has_the_demanded_sign_through_the_fin_model(heave_grid):
 
 @pytest.mark.slow
 def test_forward_only_heave_sign_holds_off_the_design_speed(heave_grid):
-    """Without reversal, at 0 and 0.1 m/s too, apart from frequencies within u/lambda of
-    zero, whose thrust sign depends on the speed: fewer than 0.5 % of the points, below
-    5 mN.  (With reversal the common thrust passes zero between forward and backward
-    nodes, at a frequency that depends on the speed; there up to 0.09 N can take the
-    wrong sign at 0 m/s.)"""
+    """Without reversal the heave sign holds at 0 and 0.1 m/s too, nearly everywhere.
+
+    The exceptions are frequencies within u/lambda of zero, whose thrust sign depends on the speed:
+    fewer than 0.5 % of the points, below 5 mN.  (With reversal the common thrust passes zero
+    between forward and backward nodes, at a frequency that depends on the speed; there up to 0.09
+    N can take the wrong sign at 0 m/s.)
+    """
     p, _, tw, y = heave_grid
     if p.wave_reversal:
         pytest.skip('speed-independent only without reversal')
@@ -227,16 +243,19 @@ def test_forward_only_heave_sign_holds_off_the_design_speed(heave_grid):
 
 @pytest.mark.slow
 def test_heave_does_not_fall_as_the_heave_demand_rises(heave_grid):
-    """Along every line of the grid from tau_w = 0 outward, |Z| of the fin model at the
-    design speed never falls by more than 3 % of heave_force_max per step.  The rule nodes
-    are monotone (|S| never falls as |s_w| rises); between nodes, where the deflection is
-    at its limit and |Z| = kappa_z |S| sin(deflection_max), the max-min aggregation of
-    F_c and F_d leaves dips (up to 2.8 % of the scale on these grids).
+    """|Z| never falls by more than 3 % of heave_force_max per step along the grid's lines.
+
+    Along every line of the grid from tau_w = 0 outward, |Z| of the fin model at the design speed
+    never falls by more than 3 % of heave_force_max per step.  The rule nodes are monotone (|S|
+    never falls as |s_w| rises); between nodes, where the deflection is at its limit and |Z| =
+    kappa_z |S| sin(deflection_max), the max-min aggregation of F_c and F_d leaves dips (up to 2.8
+    % of the scale on these grids).
 
     With reversal this holds outside the cell between the surge nodes NS and ZE, where
     the common wave turns from backward to forward: there S passes through zero at a
     heave-dependent surge demand, so |Z| dips (to 0 on that surface).  No continuous
-    allocation with a backward common wave can avoid it (module docstring of rules.py)."""
+    allocation with a backward common wave can avoid it (module docstring of rules.py).
+    """
     p, g, tw, y = heave_grid
     z = np.abs(_fin_heave(y, p.cruise_speed)).reshape(tw.shape)
     c = tw.shape[2] // 2
@@ -253,9 +272,11 @@ def test_heave_does_not_fall_as_the_heave_demand_rises(heave_grid):
 
 @pytest.mark.parametrize('reversal', [True, False])
 def test_heave_kept_with_a_slightly_negative_surge_demand(reversal):
-    """The audit's points: a slightly negative surge with a large heave demand.  The heave
-    has its sign in both modes; without reversal it is also served in full (the surge
-    yields, P3), with reversal the second point sits on the reversal surface."""
+    """The audit's points: a slightly negative surge with a large heave demand.
+
+    The heave has its sign in both modes; without reversal it is also served in full (the surge
+    yields, P3), with reversal the second point sits on the reversal surface.
+    """
     p = dataclasses.replace(P, wave_reversal=reversal)
     alloc = FinAllocator(p)
     z1 = _fin_heave(alloc.allocate_batch(-0.05, -0.30, -0.51), p.cruise_speed)[0]
@@ -313,9 +334,11 @@ def test_large_yaw_alone_counter_runs_fins(alloc):
 @pytest.mark.parametrize('tau_r, tau_w', [(0.3, 0.0), (0.2, 0.0), (0.3, 0.2), (0.2, 0.4),
                                           (0.3, 0.6), (-0.3, -0.6)])
 def test_heading_and_depth_have_priority_over_surge(alloc, tau_r, tau_w):
-    """Full surge demand on top of large yaw / heave demands: the surge contribution to
-    the mean frequency drops below 40 % of its value alone (1.58 Hz), while the
-    differential frequency and the deflection of the yaw/heave-only command are kept."""
+    """Full surge demand on top of large yaw / heave demands.
+
+    The surge contribution to the mean frequency drops below 40 % of its value alone (1.58 Hz),
+    while the differential frequency and the deflection of the yaw/heave-only command are kept.
+    """
     def mean_f(sp):
         return 0.5 * (sp.freq_left + sp.freq_right)
     alone = mean_f(alloc.allocate(1.0, 0.0, 0.0)) - mean_f(alloc.allocate(0.0, 0.0, 0.0))
@@ -326,6 +349,7 @@ def test_heading_and_depth_have_priority_over_surge(alloc, tau_r, tau_w):
     assert busy < 0.4 * alone                   # surge contribution reduced
     assert abs(busy_sp.freq_left - busy_sp.freq_right) >= \
         0.98 * abs(ref_sp.freq_left - ref_sp.freq_right)       # yaw kept
+
     def heave(sp):
         return model_forces(P, sp.freq_left, sp.freq_right, sp.phase, sp.deflection)[2]
     assert abs(heave(busy_sp)) >= 0.98 * abs(heave(ref_sp))          # heave kept
@@ -387,8 +411,11 @@ def test_surge_map_is_monotone(alloc):
 
 
 def test_forward_only_surge_stops_the_fins_for_a_negative_demand():
-    """wave_reversal false: a negative surge demand stops the common wave (the drag
-    brakes); a positive one gets the same command as with reversal."""
+    """wave_reversal false.
+
+    A negative surge demand stops the common wave (the drag brakes); a positive one gets the same
+    command as with reversal.
+    """
     fwd = FinAllocator(dataclasses.replace(P, wave_reversal=False))
     tu = np.linspace(-1.5, 1.5, 301)
     y = fwd.allocate_batch(tu, 0.0 * tu, 0.0 * tu)

@@ -4,15 +4,15 @@ import sys
 import time
 
 import pytest
-import rclpy
 from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue
 from rcl_interfaces.srv import DescribeParameters, SetParameters
+import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-
 from robcutt_common.spec import param, validate
+from robcutt_guidance.defaults import los_defaults
 from robcutt_guidance.los import LosParams
-from robcutt_ros.ros_params import INT64_MAX, INT64_MIN, ParameterBinding, descriptor_range
+from robcutt_ros.ros_params import descriptor_range, INT64_MAX, INT64_MIN, ParameterBinding
 
 DBL_MAX = sys.float_info.max
 
@@ -61,13 +61,13 @@ def test_descriptor_range(name, default, floats, ints):
 
 @pytest.fixture
 def two_contexts():
-    """A node with bound LosParams, and a client in a second context (``ros2 param``)."""
+    """Start a node with bound LosParams, and a client in a second context (``ros2 param``)."""
     contexts = [rclpy.context.Context(), rclpy.context.Context()]
     for c in contexts:
         rclpy.init(context=c)
     ns = f'descr_{time.monotonic_ns()}'
     server = rclpy.create_node('guidance', namespace=ns, context=contexts[0])
-    binding = ParameterBinding(server, LosParams)
+    binding = ParameterBinding(server, LosParams, defaults=los_defaults())
     client = rclpy.create_node('param_cli', context=contexts[1])
     executors = []
     for node, c in ((server, contexts[0]), (client, contexts[1])):
@@ -131,4 +131,4 @@ def test_an_override_outside_the_range_names_the_field_in_the_dataclass_words(co
     node = rclpy.create_node('g', context=context, parameter_overrides=[
         Parameter('lookahead', value=-0.3)])
     with pytest.raises(ValueError, match=r'lookahead = -0.3 m: must be > 0.0 m'):
-        ParameterBinding(node, LosParams)
+        ParameterBinding(node, LosParams, defaults=los_defaults())

@@ -68,11 +68,7 @@ def candidate_overrides(candidate: dict) -> list:
         if key == 'noise':
             out += [f'vehicle.tracking.{k}={v!r}' for k, v in noise_values(value).items()]
             continue
-        out.append(f'{key}={value!r}')
-        if key == 'vehicle.fins.freq_rate_max':
-            out.append(f'fin_allocation.freq_rate_max={value!r}')
-        if key == 'vehicle.fins.deflection_rate_max':
-            out.append(f'fin_allocation.deflection_rate_max={value!r}')
+        out.append(f'{key}={value!r}')      # the allocation's rate limits follow the fins
     return out
 
 

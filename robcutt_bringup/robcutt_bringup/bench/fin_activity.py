@@ -11,9 +11,9 @@ defaults, and prints one Markdown table with the machine, the date and the comma
 * the tracking noise, scaled: every one of sigma_xy, sigma_z, sigma_psi of
   ``vehicle.tracking`` times the scale (1 = the calibrated 2 mm, 2 mm, 0.5 deg;
   0 = no noise); latency and dropouts stay;
-* the fins' frequency rate limit [Hz/s], set alike in the fin driver
-  (``vehicle.fins.freq_rate_max``) and in the allocation's command limiter
-  (``fin_allocation.freq_rate_max``), which must not promise a rate the fins lack.
+* the fins' frequency rate limit [Hz/s] of the fin driver (``vehicle.fins.freq_rate_max``),
+  from which the allocation's command limiter derives its own
+  (``fin_allocation.freq_rate_max``), so it never promises a rate the fins lack.
 
 Per row: the share of the control steps with the yaw moment and the heave force at their
 limits, and after landing the share of time the deflection and the frequencies spend at a
@@ -25,7 +25,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from robcutt_bringup.bench import runner
+from robcutt_bringup.bench import results_page, runner
 from robcutt_bringup.bench.runner import default_jobs, max_of, mean_of
 from robcutt_bringup.run import cli_options as cli
 from robcutt_bringup.scenario import load_scenario
@@ -56,8 +56,8 @@ def noise_overrides(scenario: str, scale: float) -> list:
 
 
 def rate_overrides(rate: float) -> list:
-    """Return overrides that set the fins' frequency rate limit [Hz/s] (driver, allocation)."""
-    return [f'vehicle.fins.freq_rate_max={rate!r}', f'fin_allocation.freq_rate_max={rate!r}']
+    """Return the override of the fins' frequency rate limit [Hz/s] (the allocation's follows)."""
+    return [f'vehicle.fins.freq_rate_max={rate!r}']
 
 
 def nonnegative(text: str) -> float:
@@ -120,12 +120,19 @@ def main(argv=None) -> int:
         print(f'bench_fin_activity: {exc}', file=sys.stderr)
         return 2
     rows = [(key, runner.aggregate(runs, FIGURES)) for key, runs in grouped.items()]
-    print(runner.markdown_table(('scenario', 'gains', 'noise scale', 'F rate [Hz/s]'),
-                                COLUMNS, rows))
-    print(f'\n{len(cases)} runs (seeds {args.seeds}) in {wall:.0f} s wall on {args.jobs} '
-          'processes; in-process, default disturbances; at limit: share of the steps '
-          '(efforts, whole run) or of the time after landing (fins, worst seed).')
-    print(runner.command_header('bench_fin_activity', argv))
+    text = (f'Seeds {", ".join(map(str, args.seeds))}; in-process, default disturbances; at '
+            'limit: share of the steps (efforts, whole run) or of the time after landing '
+            '(fins, worst seed).\n\n'
+            + runner.markdown_table(('scenario', 'gains', 'noise scale', 'F rate [Hz/s]'),
+                                    COLUMNS, rows))
+    print(text)
+    print(f'\n{len(cases)} runs in {wall:.0f} s wall on {args.jobs} processes; '
+          + runner.command_header('bench_fin_activity', argv))
+    path = results_page.write_page('fin_activity', "What keeps Table I's efforts and fins at "
+                                   'their limits',
+                                   results_page.command_text('bench_fin_activity', argv), text)
+    if path:
+        print(f'wrote {path}')
     if args.json:
         runner.write_json(args.json, rows, results, wall)
     return 0
