@@ -10,12 +10,6 @@ import subprocess
 
 ROOT = Path(__file__).resolve().parents[2]
 MAX_LINES = 60
-# Known exceptions, (path, function name) -> the reason; each one is a debt with an owner.
-ALLOWED = {
-    # issue 23 rewrites calibrate; remove when it lands
-    ('robcutt_bringup/robcutt_bringup/analysis/calibrate.py', 'main'):
-        'issue 23 rewrites calibrate; remove when it lands',
-}
 
 
 def _tracked_python_files() -> list:
@@ -47,13 +41,6 @@ def _long_functions() -> dict:
 
 def test_no_function_is_longer_than_60_lines():
     long = _long_functions()
-    offenders = {key: n for key, n in long.items() if key not in ALLOWED}
-    assert not offenders, 'functions longer than %d lines:\n%s' % (MAX_LINES, '\n'.join(
-        f'  {path}: {name} ({n} lines)' for (path, name), n in sorted(offenders.items())))
+    assert not long, 'functions longer than %d lines:\n%s' % (MAX_LINES, '\n'.join(
+        f'  {path}: {name} ({n} lines)' for (path, name), n in sorted(long.items())))
 
-
-def test_every_allowed_exception_is_still_needed():
-    """An exception whose function got short (or went away) is taken off the list."""
-    long = _long_functions()
-    stale = [key for key in ALLOWED if key not in long]
-    assert not stale, f'no longer longer than {MAX_LINES} lines, remove from ALLOWED: {stale}'
