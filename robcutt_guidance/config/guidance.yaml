@@ -18,7 +18,7 @@
       depth_gain: 0.05        # k_z, integral gain of the depth correction [1/s]
       depth_correction_max: 0.05  # bound on the depth correction [m]
       max_step: 0.25          # longest pose interval integrated at once [s]
-      velocity_filter: 1.0    # tau_v, time constant of the filter of the ground velocity and its regressors [s]
+      velocity_filter: 0.7    # tau_v, time constant of the filter of the ground velocity and its regressors [s]
       current_gain: 0.1       # lambda_c, gain of the measured current (c_x, c_y); 0: no measurement [1/s]
       surge_gain: 0.2         # lambda_u, gain of the measured ground speed along the heading [1/s]
       sway_gain: 40.0         # lambda_K, gain of the measured sway coefficient K [s]

@@ -2,6 +2,7 @@
 
     bench_guidance_modes [--seeds 1 2 3 4 5] [--laws adrc pid] [--cases ...] [--jobs 2]
                          [--json PATH]
+    bench_guidance_modes --page [--cases n1_w0.02 ...]   (also writes doc/results/guidance_modes.md)
     bench_guidance_modes --sweep [--gains 0 0.003 0.006 0.012 0.024] [--seeds 1 2 3]
 
 Runs every (case, control law, guidance mode, seed) in-process with the default
@@ -14,6 +15,8 @@ scenario):
 * n1_0.02 ... n2_0.04: a constant cross current of 0.02 or 0.04 m/s toward +y
   (current_direction=pi/2, current_direction_sigma=0), across the vehicle's
   initial heading;
+* n1_w0.02 ... r3_w0.02: the same currents with the default wander of their direction
+  (vehicle.yaml: Gauss-Markov about +y, 0.3 rad, 60 s);
 * r3_0.02: a right-handed helix of N = 3 turns around the axis (2.5, 2.0) m, radius
   1.2 m, from (2.5, 0.8, 0.25) m to the target (2.5, 3.2, 0.85) m, the vehicle starting
   on the helix' start heading along its tangent, with the 0.02 m/s current; time
@@ -30,7 +33,7 @@ import argparse
 import math
 import sys
 
-from robcutt_bringup.bench import runner
+from robcutt_bringup.bench import results_page, runner
 from robcutt_bringup.bench.runner import (algorithm_overrides, default_jobs, LANDING_COLUMNS,
                                           LANDING_FIGURES, max_of, mean_of)
 from robcutt_bringup.run import cli_options as cli
@@ -43,11 +46,14 @@ R3_AXIS, R3_RADIUS, R3_START, R3_TARGET = (2.5, 2.0), 1.2, (2.5, 0.8, 0.25), (2.
 R3_TIME_LIMIT = 700.0   # [s] simulated; the helix is about 25 m long at 0.08 m/s
 
 
-def current(speed: float) -> list:
-    """Return overrides for a constant current of ``speed`` [m/s] flowing toward +y."""
-    return [f'vehicle.disturbances.current_speed={speed!r}',
-            f'vehicle.disturbances.current_direction={math.pi / 2!r}',
-            'vehicle.disturbances.current_direction_sigma=0.0']
+def current(speed: float, wander: bool = False) -> list:
+    """Return overrides for a current of ``speed`` [m/s] flowing toward +y.
+
+    Its direction is constant, or with ``wander`` wanders as vehicle.yaml's default.
+    """
+    out = [f'vehicle.disturbances.current_speed={speed!r}',
+           f'vehicle.disturbances.current_direction={math.pi / 2!r}']
+    return out if wander else out + ['vehicle.disturbances.current_direction_sigma=0.0']
 
 
 def right_n3() -> list:
@@ -70,6 +76,11 @@ CASES = {
     'n2_0.02': ('paper_n2', current(0.02), None),
     'n2_0.04': ('paper_n2', current(0.04), None),
     'r3_0.02': ('paper_n1', None, R3_TIME_LIMIT),   # overrides built in case_overrides
+    'n1_w0.02': ('paper_n1', current(0.02, wander=True), None),
+    'n1_w0.04': ('paper_n1', current(0.04, wander=True), None),
+    'n2_w0.02': ('paper_n2', current(0.02, wander=True), None),
+    'n2_w0.04': ('paper_n2', current(0.04, wander=True), None),
+    'r3_w0.02': ('paper_n1', right_n3() + current(0.02, wander=True), R3_TIME_LIMIT),
 }
 SWEEP_CASES = ('n1_0.02', 'n2_0.02', 'n2_0.04')
 
@@ -128,6 +139,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--jobs', type=cli.positive_int, default=default_jobs(),
                         help='worker processes (default: 2, or the cores if fewer)')
     parser.add_argument('--json', metavar='PATH', help='also write every run and row here')
+    parser.add_argument('--page', action='store_true',
+                        help='also write the table to doc/results/guidance_modes.md')
     return parser
 
 
@@ -170,6 +183,14 @@ def main(argv=None) -> int:
     print(runner.command_header('bench_guidance_modes', argv))
     if args.json:
         runner.write_json(args.json, rows, results, wall)
+    if args.page and not args.sweep:
+        body = (f'{markdown_table(rows)}\n\n{len(cases)} runs, seeds {seeds}, in-process, '
+                'default tracking noise and disturbances; cases: the module docstring of '
+                '`robcutt_bringup.bench.guidance_modes`.')
+        path = results_page.write_page(
+            'guidance_modes', "Guidance modes 'paper' and 'integral' under currents",
+            results_page.command_text('bench_guidance_modes', argv), body)
+        print(f'page: {path}')
     return 0
 
 
