@@ -87,7 +87,7 @@ def test_the_verdict_follows_the_cells():
     wide_adrc = _study(pid_fail={('pid.kp', 4.0), ('pid.ki', 0.25)})
     text = rs.verdict(wide_adrc)
     assert text.startswith('The twin supports the claim')
-    assert 'PID keeps all three seeds within 0.1 m in 13 of its 15' in text
+    assert 'PID keeps all 3 seeds within 0.1 m in 13 of its 15' in text
     assert 'k_p x0.25-x2' in text
     narrow_adrc = _study(adrc_fail={('b0', 0.25)})
     assert rs.verdict(narrow_adrc).startswith('The twin does not support the claim')
@@ -103,3 +103,12 @@ def test_the_page_has_the_verdict_the_design_points_and_the_heat_maps(tmp_path):
     assert body.splitlines()[0] == rs.verdict(study)
     assert '![unsaturated](adrc_pid_range_unsaturated.png)' in body
     assert '| lag | 3/3, 0.06 | 3/3, 0.06 | 3/3, 0.06 | 3/3, 0.06 | 0/3, x |' in body
+
+
+def test_a_reduced_grid_runs_fewer_seeds_and_says_so():
+    study = rs.Study(['unsaturated'], ['adrc'], seeds=[1])
+    cases = study.cases()
+    assert len(cases) == 50 and {c[1] for c in cases} == {1}
+    study.fill([_run(True) for _ in cases])
+    text = rs.verdict(study)
+    assert 'ADRC keeps its seed within 0.1 m in 15 of its 15' in text

@@ -83,10 +83,10 @@ def cells(gain_set: str, law: str) -> list:
     return out
 
 
-def cell_cases(gain_set: str, law: str, overrides: list) -> list:
-    """Return the ``run_case`` argument tuples of one cell (SEEDS)."""
+def cell_cases(gain_set: str, law: str, overrides: list, seeds=SEEDS) -> list:
+    """Return the ``run_case`` argument tuples of one cell (``seeds``, default SEEDS)."""
     return [(SCENARIO, seed, tuple(algorithm_overrides(law) + overrides), TIME_LIMIT,
-             GAIN_SETS[gain_set]) for seed in SEEDS]
+             GAIN_SETS[gain_set]) for seed in seeds]
 
 
 def passes(run: dict) -> bool:
@@ -119,22 +119,22 @@ def widest_range(row: dict, factors: tuple) -> str:
 class Study:
     """Every cell's runs, by (gain set, law) -> [(kind, name, factor, runs)]."""
 
-    def __init__(self, gain_sets: list, laws: list):
-        self.gain_sets, self.laws = gain_sets, laws
+    def __init__(self, gain_sets: list, laws: list, seeds=SEEDS):
+        self.gain_sets, self.laws, self.seeds = gain_sets, laws, tuple(seeds)
         self.cells = {(g, law): cells(g, law) for g in gain_sets for law in laws}
         self.results: dict = {}
 
     def cases(self) -> list:
         return [c for (g, law), cs in self.cells.items() for _, _, _, over in cs
-                for c in cell_cases(g, law, over)]
+                for c in cell_cases(g, law, over, self.seeds)]
 
     def fill(self, results: list) -> None:
         k = 0
         for key, cs in self.cells.items():
             rows = []
             for kind, name, factor, _ in cs:
-                rows.append((kind, name, factor, results[k:k + len(SEEDS)]))
-                k += len(SEEDS)
+                rows.append((kind, name, factor, results[k:k + len(self.seeds)]))
+                k += len(self.seeds)
             self.results[key] = rows
 
     def matrix(self, gain_set: str, law: str, kind: str) -> tuple:
@@ -166,6 +166,14 @@ def _ranges_text(ranges: dict) -> str:
     return ', '.join(f'{_symbol(n)} {r}' for n, r in ranges.items())
 
 
+def _seeds_text(seeds: tuple) -> str:
+    return 'its seed' if len(seeds) == 1 else f'all {len(seeds)} seeds'
+
+
+def _seeds_range(seeds: tuple) -> str:
+    return ', '.join(map(str, seeds))
+
+
 def verdict(study: Study) -> str:
     """Return the one-paragraph verdict, computed from the cells (no number by hand)."""
     parts, compare = [], {}
@@ -174,7 +182,7 @@ def verdict(study: Study) -> str:
              for law in study.laws}
         compare[g] = {law: t[law]['controller'][0] for law in study.laws}
         text = (f'On {GAIN_SET_TITLES[g]}, ' + '; '.join(
-            f'{law.upper()} keeps all three seeds within {BOUND:g} m in '
+            f'{law.upper()} keeps {_seeds_text(study.seeds)} within {BOUND:g} m in '
             f"{t[law]['controller'][0]} of its {t[law]['controller'][1]} controller-parameter "
             f"cells (ranges: {_ranges_text(t[law]['controller'][2])}) and in "
             f"{t[law]['plant'][0]} of {t[law]['plant'][1]} plant-mismatch cells"
@@ -183,7 +191,8 @@ def verdict(study: Study) -> str:
     if set(study.laws) != {'adrc', 'pid'}:
         return ' '.join(parts)
     return _conclusion(compare) + ' ' + ' '.join(parts) + (
-        ' Each parameter is scaled alone, on paper_n1 (bound 0.10 m), seeds 1-3; a range is '
+        f' Each parameter is scaled alone, on {SCENARIO} (bound {BOUND:g} m), seeds '
+        f'{", ".join(map(str, study.seeds))}; a range is '
         "a range of each law's own parameters around its own design, so it compares how "
         'forgiving each law is of a mistuned value, not the laws at their best.')
 
@@ -289,7 +298,7 @@ def write_figures(study: Study, directory: str) -> dict:
         name = f'adrc_pid_range_{g}.png'
         fig = figures.fraction_heat_maps(
             heat_map_panels(study, g),
-            f'{GAIN_SET_TITLES[g]}: share of seeds 1-3 within {BOUND:g} m on {SCENARIO}\n'
+            f'{GAIN_SET_TITLES[g]}: share of seeds {_seeds_range(study.seeds)} within {BOUND:g} m on {SCENARIO}\n'
             '(cell: seeds within, worst max error after landing [m]; x: a seed did not '
             'reach the target)')
         figures.save_figure(fig, os.path.join(directory, name))
@@ -299,7 +308,7 @@ def write_figures(study: Study, directory: str) -> dict:
 
 def page_body(study: Study, images: dict) -> str:
     parts = [verdict(study), '',
-             f'Scenario {SCENARIO}, seeds {", ".join(map(str, SEEDS))}, time limit '
+             f'Scenario {SCENARIO}, seeds {", ".join(map(str, study.seeds))}, time limit '
              f'{TIME_LIMIT:g} s; a seed counts when it lands, reaches the target and keeps '
              f'the max error after landing within {BOUND:g} m. Controller parameters are '
              'scaled on all three channels at once; plant values with the controllers '
@@ -322,6 +331,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--gain-sets', nargs='+', choices=list(GAIN_SETS),
                         default=list(GAIN_SETS))
     parser.add_argument('--laws', nargs='+', choices=LAWS, default=list(LAWS))
+    parser.add_argument('--seeds', nargs='+', type=cli.seed, default=list(SEEDS),
+                        metavar='SEED', help='seeds per cell (default 1 2 3; fewer: a '
+                        'reduced grid, which the page names in its command)')
     case_cache.add_options(parser, 'adrc_pid_range')
     return parser
 
@@ -334,7 +346,7 @@ def main(argv=None) -> int:
         print(f'bench_adrc_pid_range: {exc}', file=sys.stderr)
         return cli.EXIT_USAGE
     t0 = time.perf_counter()
-    study = Study(args.gain_sets, args.laws)
+    study = Study(args.gain_sets, args.laws, args.seeds)
     cases = study.cases()
     print(f'bench_adrc_pid_range: {len(cases)} runs ({len(cache.runs)} cached lines)',
           file=sys.stderr, flush=True)
