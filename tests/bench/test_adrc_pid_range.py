@@ -112,3 +112,19 @@ def test_a_reduced_grid_runs_fewer_seeds_and_says_so():
     study.fill([_run(True) for _ in cases])
     text = rs.verdict(study)
     assert 'ADRC keeps its seed within 0.1 m in 15 of its 15' in text
+
+
+@pytest.mark.slow
+def test_the_range_study_runs_as_a_sweep_on_the_dask_engine(tmp_path):
+    # The study's cases are plain run_case tuples, so the engines of bench.runner.run_many
+    # spread them: two cells of the grid on a Dask LocalCluster give the process pool's runs.
+    from robcutt_bringup.bench import case_cache
+    study = rs.Study(['table_i'], ['adrc'], seeds=[1])
+    cases = [c for c in study.cases() if c[2] == tuple(rs.algorithm_overrides('adrc'))][:1]
+    cases += [study.cases()[0]]
+    runs = {engine: case_cache.run_cached(
+        cases, case_cache.CaseCache(str(tmp_path / f'{engine}.jsonl')), 2, engine)
+        for engine in ('dask', 'processes')}
+    for a, b in zip(runs['dask'], runs['processes']):
+        assert a['max_error_after_landing_m'] == b['max_error_after_landing_m']
+        assert a['landing_time_s'] == b['landing_time_s']
