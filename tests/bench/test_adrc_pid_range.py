@@ -128,3 +128,10 @@ def test_the_range_study_runs_as_a_sweep_on_the_dask_engine(tmp_path):
     for a, b in zip(runs['dask'], runs['processes']):
         assert a['max_error_after_landing_m'] == b['max_error_after_landing_m']
         assert a['landing_time_s'] == b['landing_time_s']
+
+
+def test_a_reduced_grid_says_so_on_its_page():
+    study = rs.Study(['unsaturated'], ['adrc'], seeds=[1])
+    study.fill([_run(True) for _ in study.cases()])
+    body = rs.page_body(study, {})
+    assert body.startswith('**Reduced grid**: seeds 1 of the full 1, 2, 3')

@@ -307,7 +307,11 @@ def write_figures(study: Study, directory: str) -> dict:
 
 
 def page_body(study: Study, images: dict) -> str:
-    parts = [verdict(study), '',
+    reduced = ([] if study.seeds == SEEDS else [
+        f'**Reduced grid**: seeds {_seeds_range(study.seeds)} of the full '
+        f'{_seeds_range(SEEDS)} (`--seeds`); a cell is then one run, not a share of three.',
+        ''])
+    parts = reduced + [verdict(study), '',
              f'Scenario {SCENARIO}, seeds {", ".join(map(str, study.seeds))}, time limit '
              f'{TIME_LIMIT:g} s; a seed counts when it lands, reaches the target and keeps '
              f'the max error after landing within {BOUND:g} m. Controller parameters are '
