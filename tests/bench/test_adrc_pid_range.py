@@ -1,5 +1,6 @@
-"""The ADRC-against-PID range study (robcutt_bringup.bench.adrc_pid_range): its cells, the
-unsaturated gain set, the verdict and the heat maps, on made-up runs.
+"""The ADRC-against-PID range study of robcutt_bringup.bench.adrc_pid_range.
+
+Its cells, the unsaturated gain set, the verdict and the heat maps, on made-up runs.
 
 The study itself is a command (doc/results/adrc_pid_range.md, hundreds of runs).
 """
@@ -64,7 +65,7 @@ def _run(ok=True, err=0.06):
 
 
 def _study(adrc_fail=(), pid_fail=()):
-    """A filled Study of both sets, each cell 3/3 but those named (law, name, factor) 0/3."""
+    """Return a filled Study of both sets: each cell 3/3, those named (law, name, factor) 0/3."""
     study = rs.Study(list(rs.GAIN_SETS), list(rs.LAWS))
     results = []
     for (g, law), cells in study.cells.items():

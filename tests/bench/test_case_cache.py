@@ -7,7 +7,7 @@ from robcutt_bringup.bench import case_cache
 
 
 def _fake_run_many(calls):
-    """A run_many that records its cases and returns a result per case, progress included."""
+    """Return a run_many recording its cases, a result per case, progress included."""
     def run_many(cases, jobs=None, engine='processes', scheduler=None, progress=None):
         cases = list(cases)
         calls.append(cases)
@@ -25,7 +25,8 @@ def test_a_second_call_takes_every_run_from_the_cache(tmp_path, monkeypatch):
     calls = []
     monkeypatch.setattr(case_cache, 'run_many', _fake_run_many(calls))
     path = tmp_path / 'sub' / 'c.jsonl'
-    cases = [('paper_n1', 1, ('guidance.lookahead=0.3',)), ('paper_n1', 2, ('guidance.lookahead=0.3',)),
+    cases = [('paper_n1', 1, ('guidance.lookahead=0.3',)),
+             ('paper_n1', 2, ('guidance.lookahead=0.3',)),
              ('paper_n1', 1, ('guidance.lookahead=0.3',))]
     first = case_cache.run_cached(cases, case_cache.CaseCache(str(path)))
     assert [r['value'] for r in first] == [10, 20, 10]

@@ -1,5 +1,6 @@
-"""The calibration procedure (robcutt_bringup.analysis.calibrate): overrides, residuals, score,
-the hold-out ranking, CLI.
+"""The calibration procedure of robcutt_bringup.analysis.calibrate.
+
+Its overrides, residuals, score, the hold-out ranking and the CLI.
 
 The full fit (hundreds of runs) is a command, not a test; here its pieces are checked on
 made-up run figures, and a loaded scenario shows that a candidate's overrides reach the

@@ -1,18 +1,17 @@
-"""The per-channel step objects (robcutt_control.channel, robcutt_control.allocation.step):
-freshness, bridging of lost samples, restart after stale input, rate limits, and no
-non-finite value on the output."""
+"""The per-channel step objects (robcutt_control.channel, robcutt_control.allocation.step).
+
+Freshness, bridging of lost samples, restart after stale input, rate limits, and no non-finite
+value on the output.
+"""
 import math
 
 import pytest
-
 from robcutt_bringup import closed_loop
 from robcutt_bringup.scenario import load_scenario
 from robcutt_control.adrc.controllers import DepthADRC, HeadingADRC, SurgeADRC
 from robcutt_control.allocation.allocator import FinAllocator
-from robcutt_control.allocation.step import (INACTIVE, STALE, TRACKING, WATCHDOG,
-                                             AllocationStep)
-from robcutt_control.channel import (ChannelController, ControllerStep, Outcome,
-                                     max_gap_periods)
+from robcutt_control.allocation.step import AllocationStep, INACTIVE, STALE, TRACKING, WATCHDOG
+from robcutt_control.channel import ChannelController, ControllerStep, max_gap_periods, Outcome
 from robcutt_control.pid.controllers import DepthPID, HeadingPID, SurgePID
 
 ALL_PID = [f'{n}_controller.algorithm=pid' for n in ('surge', 'heading', 'depth')]
@@ -33,8 +32,10 @@ T0 = 1_000_000_000                      # first stamp [ns]
 
 
 def _warmed(step_or_ctrl, reference=0.6, rise=0.01):
-    """20 periods of an approach: ``reference`` asked, the output rising ``rise`` per
-    period (depth: 0.6 m and 1 cm)."""
+    """Run 20 periods of an approach.
+
+    ``reference`` asked, the output rising ``rise`` per period (depth: 0.6 m and 1 cm).
+    """
     for k in range(20):
         if isinstance(step_or_ctrl, ControllerStep):
             step_or_ctrl.update(T0 + k * PERIOD_NS, reference, rise * k, T0 + k * PERIOD_NS)
@@ -175,7 +176,7 @@ def _track(step, n, k0=0, efforts=DEMAND):
 
 def test_the_fins_ramp_from_rest_at_their_rates_to_the_allocation():
     target = FinAllocator(P).allocate(*DEMAND)
-    assert target.freq_left > 5 * DF             # far more than one period's ramp
+    assert target.freq_left > 10 * DF            # far more than one period's ramp
     step = AllocationStep(P, TIMEOUT)
     outs = _track(step, 60)
     assert all(o.reason == TRACKING and not o.safe for o in outs)

@@ -498,8 +498,10 @@ def test_integral_mode_costs_nothing_in_still_water(scenario, seed):
 
 
 def wandering_current(speed):
-    """Overrides for a ``speed`` [m/s] current toward +y whose direction wanders as the
-    package default (vehicle.yaml: Gauss-Markov, 0.3 rad, 60 s)."""
+    """Return overrides for a ``speed`` [m/s] current toward +y, its direction wandering.
+
+    The wander is the package default (vehicle.yaml: Gauss-Markov, 0.3 rad, 60 s).
+    """
     return [f'vehicle.disturbances.current_speed={speed!r}',
             f'vehicle.disturbances.current_direction={math.pi / 2!r}']
 

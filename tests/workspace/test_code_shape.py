@@ -43,4 +43,3 @@ def test_no_function_is_longer_than_60_lines():
     long = _long_functions()
     assert not long, 'functions longer than %d lines:\n%s' % (MAX_LINES, '\n'.join(
         f'  {path}: {name} ({n} lines)' for (path, name), n in sorted(long.items())))
-
