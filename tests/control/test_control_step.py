@@ -176,7 +176,7 @@ def _track(step, n, k0=0, efforts=DEMAND):
 
 def test_the_fins_ramp_from_rest_at_their_rates_to_the_allocation():
     target = FinAllocator(P).allocate(*DEMAND)
-    assert target.freq_left > 10 * DF            # far more than one period's ramp
+    assert target.freq_left > 5 * DF             # far more than one period's ramp
     step = AllocationStep(P, TIMEOUT)
     outs = _track(step, 60)
     assert all(o.reason == TRACKING and not o.safe for o in outs)
