@@ -55,14 +55,12 @@ def variants() -> list:
            ('tracking noise', f'calibrated x0.5: {_noise_label(half)}',
             [f'vehicle.tracking.{k}={half[k]!r}' for k in SIGMAS], None)]
 
-    def value(group, label, key, v, extra=()):
+    def value(group, label, key, v):     # the allocation's limiter follows the fins'
         if v == fins[key]:
             return (group, f'{label} (default)', [], None)
-        return (group, label, [f'vehicle.fins.{key}={v!r}', *(e.format(v=v) for e in extra)],
-                None)
+        return (group, label, [f'vehicle.fins.{key}={v!r}'], None)
     out += [value('thrust lag', f'{v:g} s', 'thrust_lag', v) for v in LAGS]
-    out += [value('frequency rate limit', f'{v:g} Hz/s', 'freq_rate_max', v,
-                  ('fin_allocation.freq_rate_max={v!r}',)) for v in RATES]
+    out += [value('frequency rate limit', f'{v:g} Hz/s', 'freq_rate_max', v) for v in RATES]
     for group, keys in (('masses', MASSES), ('damping', DAMPING),
                         ('masses and damping', MASSES + DAMPING)):
         out += [(group, f'x{f:g}', [f'vehicle.plant.{k}={plant[k] * f!r}' for k in keys], None)
