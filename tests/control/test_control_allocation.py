@@ -93,7 +93,7 @@ def test_config_file_leaves_the_derived_parameters_to_their_sources():
         assert getattr(defaults, key) == controller_defaults(node.split('_')[0]).effort_max
     fins = vehicle_defaults().fins
     assert (defaults.freq_rate_max, defaults.deflection_rate_max) == \
-        (fins.freq_rate_max, fins.deflection_rate_max) == (5.0, math.radians(120.0))   # calibrated, exp. 1
+        (fins.freq_rate_max, fins.deflection_rate_max) == (5.0, math.radians(120.0))
     assert defaults.period == CONTROL_PERIOD
     derived = {k: getattr(defaults, k) for k in (*INPUT_SCALES, *RATE_LIMITS)}
     assert defaults == from_mapping(AllocationParams, {**algorithm_parameters(params),
