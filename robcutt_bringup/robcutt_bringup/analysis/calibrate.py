@@ -7,8 +7,9 @@ experiment alone (relative residuals of the worst max error after landing, of th
 surge speed after landing and, for experiment 1, of the initial error; hard bounds, met
 by the same fin values on the conservative noise too) and on the approach grid
 (``analysis.approach_grid``, run for the leading candidates until the best has passed or
-failed it); the best candidate's figures on the other experiment are its prediction. ``robcutt_sim/config/vehicle.yaml`` holds the best of the fit
-on experiment 1 (``ADOPTED``), written there by hand. Runs are cached
+failed it); the best candidate's figures on the other experiment are its prediction.
+``robcutt_sim/config/vehicle.yaml`` holds the best of the fit on experiment 1
+(``ADOPTED``), written there by hand. Runs are cached
 (``bench.case_cache``), so an interrupted fit resumes; the tables go to
 ``doc/results/calibration.md``. Method and score: ``doc/calibration.md``.
 """

@@ -298,7 +298,8 @@ def write_figures(study: Study, directory: str) -> dict:
         name = f'adrc_pid_range_{g}.png'
         fig = figures.fraction_heat_maps(
             heat_map_panels(study, g),
-            f'{GAIN_SET_TITLES[g]}: share of seeds {_seeds_range(study.seeds)} within {BOUND:g} m on {SCENARIO}\n'
+            f'{GAIN_SET_TITLES[g]}: share of seeds {_seeds_range(study.seeds)} within '
+            f'{BOUND:g} m on {SCENARIO}\n'
             '(cell: seeds within, worst max error after landing [m]; x: a seed did not '
             'reach the target)')
         figures.save_figure(fig, os.path.join(directory, name))
@@ -311,7 +312,7 @@ def page_body(study: Study, images: dict) -> str:
         f'**Reduced grid**: seeds {_seeds_range(study.seeds)} of the full '
         f'{_seeds_range(SEEDS)} (`--seeds`); a cell is then one run, not a share of three.',
         ''])
-    parts = reduced + [verdict(study), '',
+    parts = [verdict(study), '',
              f'Scenario {SCENARIO}, seeds {", ".join(map(str, study.seeds))}, time limit '
              f'{TIME_LIMIT:g} s; a seed counts when it lands, reaches the target and keeps '
              f'the max error after landing within {BOUND:g} m. Controller parameters are '
@@ -320,6 +321,7 @@ def page_body(study: Study, images: dict) -> str:
              '## The design points', '', nominal_table(study), '',
              "The ADRC's RMS effort from the tracking noise alone (linear, `stability`):", '',
              noise_table(study.gain_sets)]
+    parts = reduced + parts
     for g in study.gain_sets:
         parts += ['', f'## {GAIN_SET_TITLES[g]}', '']
         if g in images:

@@ -2,7 +2,7 @@
 
     bench_guidance_modes [--seeds 1 2 3 4 5] [--laws adrc pid] [--cases ...] [--jobs 2]
                          [--json PATH]
-    bench_guidance_modes --page [--cases n1_w0.02 ...]   (also writes doc/results/guidance_modes.md)
+    bench_guidance_modes --page [--cases n1_w0.02 ...]  (also doc/results/guidance_modes.md)
     bench_guidance_modes --sweep [--gains 0 0.003 0.006 0.012 0.024] [--seeds 1 2 3]
 
 Runs every (case, control law, guidance mode, seed) in-process with the default
