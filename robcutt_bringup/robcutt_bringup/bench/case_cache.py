@@ -28,7 +28,7 @@ DEFAULT_DIR = os.path.join('runs', 'cache')     # under the working directory (g
 _MODULES = ('import json, sys\n'
             'from robcutt_bringup.bench.runner import run_case\n'
             "run_case('paper_n1', 1, (), 0.1)\n"
-            "print(json.dumps(sorted(m.__file__ for n, m in list(sys.modules.items())\n"
+            'print(json.dumps(sorted(m.__file__ for n, m in list(sys.modules.items())\n'
             "                        if n.split('.')[0].startswith('robcutt')\n"
             "                        and getattr(m, '__file__', None))))")
 
