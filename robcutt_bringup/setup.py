@@ -41,6 +41,8 @@ setup(
             'sweep = robcutt_bringup.run.entry:sweep',
             'stability = robcutt_bringup.run.entry:stability',
             'calibrate = robcutt_bringup.run.entry:calibrate',
+            'sensitivity = robcutt_bringup.run.entry:sensitivity',
+            'bench_adrc_pid_range = robcutt_bringup.run.entry:bench_adrc_pid_range',
             'bench_tune_pid = robcutt_bringup.run.entry:bench_tune_pid',
             'bench_paper_experiments = robcutt_bringup.run.entry:bench_paper_experiments',
             'bench_approach = robcutt_bringup.run.entry:bench_approach',

@@ -26,6 +26,9 @@ bench_fin_activity = entry_point('robcutt_bringup.bench.fin_activity', 'bench_fi
 sweep = entry_point('robcutt_bringup.bench.sweep', 'sweep', CLI)
 stability = entry_point('robcutt_bringup.analysis.stability', 'stability', CLI)
 calibrate = entry_point('robcutt_bringup.analysis.calibrate', 'calibrate', CLI)
+sensitivity = entry_point('robcutt_bringup.analysis.sensitivity', 'sensitivity', CLI)
+bench_adrc_pid_range = entry_point('robcutt_bringup.bench.adrc_pid_range',
+                                   'bench_adrc_pid_range', CLI)
 bench_tune_pid = entry_point('robcutt_bringup.bench.tune_pid', 'bench_tune_pid', CLI)
 bench_paper_experiments = entry_point('robcutt_bringup.bench.paper_experiments',
                                       'bench_paper_experiments', CLI)
