@@ -52,7 +52,6 @@ PACKAGES = ('robcutt_msgs', 'robcutt_guidance', 'robcutt_control', 'robcutt_sim'
 MAX_DOCSTRING_LINES = 15
 # being changed on other branches; remove each once shortened
 ALLOWED_LONG_DOCSTRINGS = {
-    'robcutt_bringup/robcutt_bringup/analysis/calibrate.py',
     'robcutt_bringup/robcutt_bringup/bench/adrc_vs_pid.py',
     'robcutt_bringup/robcutt_bringup/closed_loop.py',
     'robcutt_bringup/robcutt_bringup/launch/graph_monitor.py',
